@@ -242,13 +242,11 @@ def skyhook(m, c, hesa):
     Eq. 41 gives the force on the body, ``-c_sky z2dot + alpha c_sky z1dot``;
     with F positive in tension (acting -F on the body) the desired damper force
     is ``F_sky = c_sky (z2dot - alpha z1dot)``.  A dissipative damper can only
-    produce it when ``F_sky vd > 0``; otherwise I = 0.  The current comes from
+    produce it when ``F_sky vd > 0`` (judged by signs: the product can
+    underflow); otherwise I = 0.  The current comes from
     the inverse of Eq. 20 and is clipped to [0, I_max].
     """
-    f_sky = c.c_sky * (m.z2dot - c.alpha * m.z1dot)
-    if f_sky * m.vd <= 0.0:
-        return 0.0
-    return _hesa.current_for_force(f_sky, m.vd, c.I_max, hesa)
+    return _realise(c.c_sky * (m.z2dot - c.alpha * m.z1dot), m, c, hesa)
 
 
 def _agree(a, b):

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg as sl
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 from fmi_util import Instance
 from hers_fmu import HersValueError
@@ -84,6 +84,7 @@ def test_hybrid_switching(vd, z2dot, z1dot, force):
 
 
 @given(vd=st.floats(-0.04, 0.04), z2dot=st.floats(-0.2, 0.2), z1dot=st.floats(-0.2, 0.2))
+@example(vd=-2.2250738585072014e-308, z2dot=-1.5093454331087931e-189, z1dot=0.0)  # F_sky vd underflows to 0
 def test_hybrid_ends_are_skyhook_and_groundhook(vd, z2dot, z1dot):
     m = dict(vd=vd, z2dot=z2dot, z1dot=z1dot)
     sky = command_current("skyhook", Measurement(**m), ControllerParams(c_sky=2100.0, alpha=0.0))
