@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hers_fmu import metrics as _metrics
+from hers_fmu.constants import TABLE_1
 
 from .master import CosimError, Master
 from .results import write_csv, write_json
@@ -47,7 +48,8 @@ def metrics_of(sc, result, values):
         if col in result.names:
             cols[key] = result[col]
     car = values.get("QuarterCar", {})
-    return _metrics.summary(cols, m_b=car.get("m_b", 400.0), m_w=car.get("m_w", 50.0), t_from=sc.t_metrics_from)
+    return _metrics.summary(cols, m_b=car.get("m_b", TABLE_1["m_b"]), m_w=car.get("m_w", TABLE_1["m_w"]),
+                            t_from=sc.t_metrics_from)
 
 
 def run_variant(sc, variant=None, out_dir=None, cache=None, plots=True, algorithm=None, step=None,

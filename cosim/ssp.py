@@ -10,6 +10,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
+from hers_fmu.constants import N_TABLE
+
 __all__ = ["System", "Connection", "PLAIN_CONNECTIONS", "IMPLICIT_CONNECTIONS", "MEASURED_CONNECTIONS", "write_system_ssp", "read_ssp",
            "SSD_NS", "SSC_NS"]
 
@@ -68,7 +70,8 @@ PLAIN_CONNECTIONS = [_conn(s) for s in (
 IMPLICIT_CONNECTIONS = PLAIN_CONNECTIONS + [_conn(s) for s in (
     "Road.qdot -> QuarterCar.qdot",
     "HersController.dF_dvd -> QuarterCar.dF_dvd", "HersController.F_0 -> QuarterCar.F_0",
-)] + [_conn(f"HersController.fv_{k}_{j} -> QuarterCar.fv_{k}_{j}") for j in range(1, 18) for k in ("vd", "F")]
+)] + [_conn(f"HersController.fv_{k}_{j} -> QuarterCar.fv_{k}_{j}") for j in range(1, N_TABLE + 1)
+   for k in ("vd", "F")]
 
 
 #: The measured signals of the acceleration- and tyre-driven laws (issue 8): add and sh_add read z2ddot, lqr

@@ -63,14 +63,15 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from hers_fmu.constants import ISO_8608_GQ
 
 from .scenario import SECTIONS, ScenarioError, load_scenario, read_toml
 
 __all__ = ["Sweep", "SweepError", "SweepResult", "ROAD_CLASSES", "load_sweep", "run_sweep", "run_task",
            "read_table", "write_table", "table_path", "find_row", "rerun_row", "plot_sweep", "METRICS"]
 
-#: ISO 8608 road classes: G_q(n0) at n0 = 0.1 1/m [m^3], geometric mean of each class (A = 16e-6, x4 per class).
-ROAD_CLASSES = {c: 16e-6 * 4 ** i for i, c in enumerate("ABCDEFGH")}
+#: ISO 8608 road class letter -> G_q(n0) [m^3] (defined once, in hers_fmu.constants).
+ROAD_CLASSES = ISO_8608_GQ
 #: Metric columns drawn by `plot_sweep` by default.
 METRICS = ("rms_z2ddot_m_s2", "mean_p_elec_W")
 

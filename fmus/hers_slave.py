@@ -30,6 +30,7 @@ from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
 import hers_fmu
 from hers_fmu.errors import HersValueError
+from hers_fmu.quantity import Quantity, problem, quantities
 
 __all__ = ["HersSlave", "UNITS"]
 
@@ -96,6 +97,29 @@ class HersSlave(Fmi2Slave):
         self._declare(Boolean, name, causality, start, description, variability,
                       ("Boolean", causality, None, None, None, False))
 
+    def parameters(self, params):
+        """Declare one parameter per declared field of the dataclass instance `params` (hers_fmu.quantity).
+
+        Unit, description and range come from the field's declaration; the
+        instance's value is the start value.  A field with named choices (a
+        str holding the meaning) becomes an Integer holding the value.
+        """
+        for name, q in quantities(params):
+            value = getattr(params, name)
+            if q.kind == "Integer" and q.choices is not None:
+                start = {v: k for k, v in q.choices.items()}[value] if isinstance(value, str) else value
+                self.integer(name, "parameter", start, q.description, q.choices)
+            elif q.kind == "Integer":
+                self.integer(name, "parameter", value, q.description, range(q.int_range[0], q.int_range[1] + 1))
+            elif q.kind == "Boolean":
+                self.boolean(name, "parameter", value, q.description)
+            else:
+                self.real(name, "parameter", value, q.unit, q.description, lo=q.lo, hi=q.hi, positive=q.positive)
+
+    def values_of(self, cls, **extra):
+        """An instance of the dataclass `cls` built from this slave's variables of the same names."""
+        return cls(**{name: getattr(self, name) for name, _ in quantities(cls)}, **extra)
+
     def _declare(self, cls, name, causality, start, description, variability, meta):
         self._meta[name] = meta
         kw = dict(causality=_CAUSALITY[causality], description=description,
@@ -125,21 +149,17 @@ class HersSlave(Fmi2Slave):
         return set_value
 
     def check(self, name, value):
-        """'' if `value` is allowed for `name`, else a message naming variable, value and range."""
+        """'' if `value` is allowed for `name`, else a message naming variable, value and range.
+
+        This is hers_fmu.quantity.problem, the check the dataclasses run too.
+        """
         kind, _, unit, lo, hi, positive = self._meta[name]
         if kind == "Real":
-            u = f" ({unit})" if unit and unit != "1" else ""
-            if not math.isfinite(value):
-                return f"{name} must be finite but was {value!r}{u}"
-            if positive and not value > 0.0:
-                return f"{name} must be > 0 but was {value!r}{u}"
-            if (lo is not None and value < lo) or (hi is not None and value > hi):
-                return f"{name} must be in [{lo!r}, {hi!r}] but was {value!r}{u}"
-        elif kind == "Integer" and value not in lo:
+            return problem(name, Quantity(unit, lo=lo, hi=hi, positive=positive), value)
+        if kind == "Integer":
             if isinstance(lo, range):
-                return f"{name} must be in [{lo.start}, {lo.stop - 1}] but was {value!r}"
-            allowed = ", ".join(f"{k} = {v}" for k, v in lo.items())
-            return f"{name} must be one of {allowed} but was {value!r}"
+                return problem(name, Quantity("", int_range=(lo.start, lo.stop - 1), kind=kind), value)
+            return problem(name, Quantity("", choices=lo, kind=kind), value)
         return ""
 
     # ---- FMI life cycle ---------------------------------------------------------------

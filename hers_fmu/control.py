@@ -19,10 +19,12 @@ sources.  docs/controllers.md lists every law with its equation and defaults.
 Only the standard library is used: the laws run inside the FMU step.
 """
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 from . import hesa as _hesa
+from .constants import TABLE_1
 from .errors import HersValueError, check_finite, check_range
+from .quantity import check_fields, param
 
 __all__ = ["Measurement", "ControllerParams", "register", "LAWS", "LAW_IDS", "law_name",
            "command_current", "passive", "npc", "skyhook", "groundhook", "hybrid", "add", "sh_add", "pdd",
@@ -79,6 +81,11 @@ LQR_GAINS = (-6621.915034, 2850.371940, -28104.433962, -1564.139424)
 F_CROSS_TABLE1 = 1.204775
 
 
+def _lqr_text(signal):
+    return (f"Clipped-optimal LQR gain on {signal} (F = lqr_fd fd + lqr_z2dot z2dot + lqr_tire (z1 - q) "
+            f"+ lqr_z1dot z1dot; default designed on the Table 1 car, docs/controllers.md)")
+
+
 @dataclass(frozen=True)
 class ControllerParams:
     """Parameters of the control laws.
@@ -123,37 +130,29 @@ class ControllerParams:
         ~65 % of the w = 1 harvest for ~30 % of its comfort penalty).
     """
 
-    I_passive: float = 0.0
-    I_max: float = 5.0
-    c_sky: float = 2100.0
-    alpha: float = 0.45
-    k_s: float = 15000.0
-    c_gnd: float = 2000.0
-    c_hyb: float = 2100.0
-    alpha_hyb: float = 0.5
-    f_cross: float = F_CROSS_TABLE1
-    k_t: float = 100000.0
-    lqr_fd: float = LQR_GAINS[0]
-    lqr_z2dot: float = LQR_GAINS[1]
-    lqr_tire: float = LQR_GAINS[2]
-    lqr_z1dot: float = LQR_GAINS[3]
-    w_harvest: float = 0.25
+    I_passive: float = param(0.0, "A", "Current of the passive law (0 = open circuit)", lo=0.0)
+    I_max: float = param(5.0, "A", "Largest admissible current", lo=0.0)
+    c_sky: float = param(2100.0, "N.s/m", "Skyhook coefficient (Sec. 5.2)", lo=0.0)
+    alpha: float = param(0.45, "1", "Skyhook blend alpha of Eq. 40-41", lo=0.0, hi=1.0)
+    k_s: float = param(TABLE_1["k_s"], "N/m", "Spring stiffness the NPC, PDD and npc_harvest laws assume (Table 1)",
+                       positive=True)
+    c_gnd: float = param(2000.0, "N.s/m", "Groundhook coefficient (desired F = -c_gnd z1dot)", lo=0.0)
+    c_hyb: float = param(2100.0, "N.s/m", "Gain of the hybrid skyhook-groundhook law", lo=0.0)
+    alpha_hyb: float = param(0.5, "1", "Hybrid weight: 1 = pure skyhook, 0 = pure groundhook", lo=0.0, hi=1.0)
+    f_cross: float = param(F_CROSS_TABLE1, "Hz", "Mixed SH-ADD crossover frequency: sky-hook below, ADD above "
+                           "(default: lower invariant frequency of the Table 1 car's body acceleration)", lo=0.0)
+    k_t: float = param(TABLE_1["k_t"], "N/m", "Tyre stiffness the LQR law assumes: z1 - q = F_tire / k_t "
+                       "(set it equal to QuarterCar.k_t)", positive=True)
+    lqr_fd: float = param(LQR_GAINS[0], "N/m", _lqr_text("fd"))
+    lqr_z2dot: float = param(LQR_GAINS[1], "N.s/m", _lqr_text("z2dot"))
+    lqr_tire: float = param(LQR_GAINS[2], "N/m", _lqr_text("tyre deflection z1 - q"))
+    lqr_z1dot: float = param(LQR_GAINS[3], "N.s/m", _lqr_text("z1dot"))
+    w_harvest: float = param(0.25, "1", "Harvest-aware NPC weight: I = (1 - w) I_npc + w I_harvest; "
+                             "0 = NPC (comfort), 1 = largest instantaneous harvest", lo=0.0, hi=1.0)
 
     def __post_init__(self):
-        for f in fields(self):
-            check_finite(f.name, getattr(self, f.name))
-        check_range("I_max", self.I_max, 0.0, math.inf, "A")
-        check_range("I_passive", self.I_passive, 0.0, self.I_max, "A")
-        check_range("c_sky", self.c_sky, 0.0, math.inf, "N s/m")
-        check_range("alpha", self.alpha, 0.0, 1.0)
-        check_range("k_s", self.k_s, 0.0, math.inf, "N/m")
-        check_range("c_gnd", self.c_gnd, 0.0, math.inf, "N s/m")
-        check_range("c_hyb", self.c_hyb, 0.0, math.inf, "N s/m")
-        check_range("alpha_hyb", self.alpha_hyb, 0.0, 1.0)
-        check_range("f_cross", self.f_cross, 0.0, math.inf, "Hz")
-        if not self.k_t > 0.0:
-            raise HersValueError(f"k_t must be > 0 but was {self.k_t!r} (N/m)")
-        check_range("w_harvest", self.w_harvest, 0.0, 1.0)
+        check_fields(self)
+        check_range("I_passive", self.I_passive, 0.0, self.I_max, "A")  # the one range that depends on another
 
 
 LAWS = {}      # name -> function

@@ -17,9 +17,11 @@ Only the standard library is used: these functions run inside the FMU step.
 """
 import math
 from collections import namedtuple
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
-from .errors import HersValueError, check_finite, check_positive, check_range
+from .constants import N_TABLE
+from .errors import HersValueError, check_finite, check_positive
+from .quantity import check_fields, param
 
 __all__ = [
     "HesaParams", "DEFAULT_HESA", "uncontrolled_force", "current_gain", "damper_force",
@@ -84,23 +86,25 @@ class HesaParams:
         Assumed generator winding resistance [Ohm], for the harvested power.
     """
 
-    comp_a2: float = 737.52
-    comp_a1: float = 2171.1
-    comp_a0: float = -704.0
-    c_comp: float = None
-    c_ext: float = None
-    ext_a2: float = -4857.7
-    ext_a1: float = 10264.0
-    ext_a0: float = 71.42
-    v_blend: float = 0.05
-    v_fit: float = 0.525
-    piston_area: float = math.pi / 4.0 * 0.050 ** 2
-    rod_area: float = math.pi / 4.0 * 0.020 ** 2
-    q_m: float = 8.0e-6
-    eta_m: float = 0.90
-    eta_v: float = 0.90
-    k_gen: float = 0.2014  # = calibrate_k_gen() rounded; test_hesa checks they agree
-    r_int: float = 1.0
+    comp_a2: float = param(737.52, "N.s2/m2", "Eq. 19 compression quadratic coefficient of vd^2")
+    comp_a1: float = param(2171.1, "N.s/m", "Eq. 19 compression quadratic coefficient of vd")
+    comp_a0: float = param(-704.0, "N", "Eq. 19 compression quadratic constant")
+    c_comp: float = param(None, "N.s/m", "Eq. 19 compression linear slope (-v_blend < vd <= 0)", positive=True)
+    c_ext: float = param(None, "N.s/m", "Eq. 19 extension linear slope (0 < vd <= v_blend)", positive=True)
+    ext_a2: float = param(-4857.7, "N.s2/m2", "Eq. 19 extension quadratic coefficient of vd^2")
+    ext_a1: float = param(10264.0, "N.s/m", "Eq. 19 extension quadratic coefficient of vd")
+    ext_a0: float = param(71.42, "N", "Eq. 19 extension quadratic constant")
+    v_blend: float = param(0.05, "m/s", "Edge of the linear segment and of the Eq. 20 current blend", positive=True)
+    v_fit: float = param(0.525, "m/s", "Edge of the fitted range; linear continuation beyond", positive=True)
+    piston_area: float = param(math.pi / 4.0 * 0.050 ** 2, "m2", "Piston area A (assumed: 50 mm bore)", positive=True)
+    rod_area: float = param(math.pi / 4.0 * 0.020 ** 2, "m2", "Rod area A_r (assumed: 20 mm rod)", positive=True)
+    q_m: float = param(8.0e-6, "m3/rev", "Hydraulic motor displacement (assumed)", positive=True)
+    eta_m: float = param(0.90, "1", "Motor mechanical efficiency (assumed)", lo=1e-6, hi=1.0)
+    eta_v: float = param(0.90, "1", "Motor volumetric efficiency (assumed)", lo=1e-6, hi=1.0)
+    # = calibrate_k_gen() rounded; test_hesa checks they agree
+    k_gen: float = param(0.2014, "N.m/A", "Generator torque constant = EMF constant (calibrated to Fig. 7)",
+                         positive=True)
+    r_int: float = param(1.0, "Ohm", "Generator winding resistance (assumed)", lo=0.0)
 
     def __post_init__(self):
         vb = check_positive("v_blend", self.v_blend, "m/s")
@@ -108,13 +112,7 @@ class HesaParams:
             object.__setattr__(self, "c_comp", -(self.comp_a2 * vb * vb - self.comp_a1 * vb + self.comp_a0) / vb)
         if self.c_ext is None:
             object.__setattr__(self, "c_ext", (self.ext_a2 * vb * vb + self.ext_a1 * vb + self.ext_a0) / vb)
-        for f in fields(self):
-            check_finite(f.name, getattr(self, f.name))
-        for name in ("v_blend", "piston_area", "rod_area", "q_m", "k_gen"):
-            check_positive(name, getattr(self, name))
-        check_range("eta_m", self.eta_m, 1e-6, 1.0)
-        check_range("eta_v", self.eta_v, 1e-6, 1.0)
-        check_range("r_int", self.r_int, 0.0, math.inf, "Ohm")
+        check_fields(self)
         if self.rod_area >= self.piston_area:
             raise HersValueError(
                 f"rod_area must be < piston_area ({self.piston_area!r} m^2) but was {self.rod_area!r} m^2")
@@ -130,7 +128,7 @@ class HesaParams:
                 raise HersValueError(
                     f"Eq. 19 fit must be continuous at the {side} edge vd = {vb!r} m/s: "
                     f"quadratic gives {quad!r} N, linear gives {lin!r} N")
-        if self.c_comp <= 0 or self.c_ext <= 0 or self._slope_comp_fit() <= 0 or self._slope_ext_fit() <= 0:
+        if self._slope_comp_fit() <= 0 or self._slope_ext_fit() <= 0:
             raise HersValueError("Eq. 19 fit must have a positive slope dF_d/dvd on [-v_fit, v_fit]")
         object.__setattr__(self, "G", 2.0 * math.pi * self.k_gen / (self.q_m * self.eta_m))
         object.__setattr__(self, "annulus_area", self.piston_area - self.rod_area)
@@ -214,7 +212,7 @@ def force_slope(vd, current, p=DEFAULT_HESA):
     """Local slope dF/dvd of Eq. 20 at fixed current [N s/m], always > 0.
 
     At vd = 0 the compression side is used, as Eq. 19 assigns vd = 0 to it.
-    Used by the implicit damper coupling (issue 9): a plant may integrate
+    Used by the implicit damper coupling (docs/performance.md): a plant may integrate
     ``F(t) ~= F_k + dF/dvd (vd(t) - vd_k)`` over a step.
     """
     if not (math.isfinite(vd) and math.isfinite(current)) or current < 0.0:
@@ -246,10 +244,6 @@ def current_for_force(force, vd, i_max, p=DEFAULT_HESA):
     if i <= 0.0:
         return 0.0
     return i_max if i > i_max else i
-
-
-#: Points of the force-velocity table a HersController publishes (issue 9).
-N_TABLE = 17
 
 
 def table_breakpoints(p=DEFAULT_HESA):

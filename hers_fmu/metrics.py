@@ -1,17 +1,16 @@
 """Ride, road-holding and energy metrics of a simulated run (numpy / scipy).
 
 These work on whole time series after a run; they are never on an FMU's step
-path.  Filters and spectra use scipy.signal.  This module imports no other
-part of hers_fmu, so the co-simulation layer can use it on result files
-without touching the physics.
+path.  Filters and spectra use scipy.signal.  Of hers_fmu this module imports
+only the shared constants (data), so the co-simulation layer can use it on
+result files without touching the physics.
 """
 import math
 
 import numpy as np
 from scipy import signal
 
-#: Standard gravity [m/s^2], for the dynamic tyre load ratio.
-G_ACCEL = 9.80665
+from .constants import G_ACCEL, TABLE_1
 
 __all__ = ["rms", "peak", "wk_zpk", "wk_magnitude", "wk_sos", "wk_weighted_rms",
            "dynamic_tyre_load_ratio", "mean_power", "psd", "summary"]
@@ -77,7 +76,7 @@ def wk_weighted_rms(a, fs):
     return rms(signal.sosfilt(wk_sos(fs), np.asarray(a, dtype=float)))
 
 
-def dynamic_tyre_load_ratio(f_tire, m_b=400.0, m_w=50.0):
+def dynamic_tyre_load_ratio(f_tire, m_b=TABLE_1["m_b"], m_w=TABLE_1["m_w"]):
     """RMS dynamic tyre force over the static wheel load, RMS(F_tire) / ((m_b + m_w) g) [1]."""
     return rms(f_tire) / ((m_b + m_w) * G_ACCEL)
 
@@ -92,7 +91,7 @@ def psd(x, fs, nperseg=4096):
     return signal.welch(np.asarray(x, dtype=float), fs=fs, nperseg=min(nperseg, len(x)))
 
 
-def summary(result, m_b=400.0, m_w=50.0, t_from=0.0):
+def summary(result, m_b=TABLE_1["m_b"], m_w=TABLE_1["m_w"], t_from=0.0):
     """Standard metrics of one run.
 
     Parameters

@@ -2,7 +2,7 @@
 
 `Road` samples q(t) [m] at any time and gives the road velocity over a
 coming interval, so that a plant can hold the road as a ramp instead of a
-constant (issue 9).  q(t) is a function of t alone, never of the step a caller
+constant (docs/performance.md).  q(t) is a function of t alone, never of the step a caller
 uses: the random road is generated on its own fixed grid ``dt_grid`` and
 interpolated linearly between grid points.
 
@@ -10,9 +10,11 @@ Only the standard library (`math`, `random`) is used: this runs in the Road FMU.
 """
 import math
 import random
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
-from .errors import HersValueError, check_finite, check_positive, check_range
+from .constants import ISO_8608_GQ
+from .errors import HersValueError, check_finite
+from .quantity import check_fields, param
 
 __all__ = ["PROFILES", "ISO_8608_GQ", "RoadParams", "Road", "bump", "random_road_sigma",
            "random_road_psd"]
@@ -23,8 +25,6 @@ PROFILES = {"flat": 0, "bump": 1, "random": 2, "sine": 3, "impulse": 4, "sweep":
 #: Most random-road grid samples one call may generate (~1 s of CPU): a bound on the work of one FMU call.
 MAX_ADVANCE = 1_000_000
 
-#: ISO 8608 geometric mean G_q(n0) per class [m^3], n0 = 0.1 1/m (Table 2 gives A-D).
-ISO_8608_GQ = {c: 16e-6 * 4 ** i for i, c in enumerate("ABCDEFGH")}
 
 
 @dataclass(frozen=True)
@@ -69,37 +69,26 @@ class RoadParams:
         Start time of the bump and the impulse [s] (0).
     """
 
-    profile: str = "flat"
-    a: float = 0.1
-    l: float = 5.0
-    v0: float = 20.0
-    Gq: float = 256e-6
-    f0: float = 0.1
-    n0: float = 0.1
-    seed: int = 1
-    iso_psd: bool = False
-    dt_grid: float = 1e-3
-    amplitude: float = 0.01
-    frequency: float = 1.0
-    f_end: float = 15.0
-    sweep_time: float = 30.0
-    width: float = 0.01
-    t_start: float = 0.0
+    profile: str = param("flat", "", "Road profile: " + ", ".join(f"{v} = {k}" for k, v in PROFILES.items()),
+                         choices={v: k for k, v in PROFILES.items()})
+    a: float = param(0.1, "m", "Bump height (Eq. 42)")
+    l: float = param(5.0, "m", "Bump length (Eq. 42)", positive=True)
+    v0: float = param(20.0, "m/s", "Vehicle speed (bump and random road)", positive=True)
+    Gq: float = param(256e-6, "m3", "Road roughness G_q(n0) (Eq. 43; class C = 256e-6)", lo=0.0)
+    f0: float = param(0.1, "Hz", "Low cut-off frequency of Eq. 43", lo=0.0)
+    n0: float = param(0.1, "1/m", "Reference spatial frequency (ISO 8608)", positive=True)
+    seed: int = param(1, "", "Seed of the random road's white noise", int_range=(0, 2 ** 31 - 1))
+    iso_psd: bool = param(False, "", "false: Eq. 43 as printed (PSD twice ISO 8608); true: ISO 8608 one-sided PSD")
+    dt_grid: float = param(1e-3, "s", "Grid of the random road generator", positive=True)
+    amplitude: float = param(0.01, "m", "Sine and sweep amplitude, impulse height")
+    frequency: float = param(1.0, "Hz", "Sine frequency, sweep start frequency", positive=True)
+    f_end: float = param(15.0, "Hz", "Sweep end frequency", positive=True)
+    sweep_time: float = param(30.0, "s", "Duration of the log sweep", positive=True)
+    width: float = param(0.01, "s", "Impulse duration (raised cosine)", positive=True)
+    t_start: float = param(0.0, "s", "Start time of the bump and the impulse")
 
     def __post_init__(self):
-        if self.profile not in PROFILES:
-            allowed = ", ".join(f"{v} = {k}" for k, v in PROFILES.items())
-            raise HersValueError(f"profile must be one of {allowed} but was {self.profile!r}")
-        for f in fields(self):
-            if f.name not in ("profile", "seed", "iso_psd"):
-                check_finite(f.name, getattr(self, f.name))
-        for name, unit in (("l", "m"), ("v0", "m/s"), ("n0", "1/m"), ("dt_grid", "s"),
-                           ("frequency", "Hz"), ("f_end", "Hz"), ("sweep_time", "s"), ("width", "s")):
-            check_positive(name, getattr(self, name), unit)
-        check_range("Gq", self.Gq, 0.0, math.inf, "m^3")
-        check_range("f0", self.f0, 0.0, math.inf, "Hz")
-        if not isinstance(self.seed, int) or isinstance(self.seed, bool) or not 0 <= self.seed < 2 ** 31:
-            raise HersValueError(f"seed must be an integer in [0, 2147483647] but was {self.seed!r}")
+        check_fields(self)
 
     @classmethod
     def iso_class(cls, road_class, **kw):

@@ -12,12 +12,14 @@ Only the standard library is used: `step` runs inside the QuarterCar FMU.
 """
 import math
 from bisect import bisect_right
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
-from .errors import check_finite, check_positive
+from .constants import TABLE_1
+from .errors import HersValueError, check_finite
+from .quantity import check_fields, param
 
-__all__ = ["QuarterCarParams", "DEFAULT_CAR", "state_space", "accelerations", "step", "table_force", "MAX_SUBSTEPS",
-           "H_SUB_MAX", "G_ACCEL"]
+__all__ = ["QuarterCarParams", "DEFAULT_CAR", "InitialState", "SolverParams", "state_space", "accelerations", "step",
+           "table_force", "MAX_SUBSTEPS", "H_SUB_MAX"]
 
 #: Largest RK4 sub-step [s]; see `step` for the accuracy and cost behind it.
 H_SUB_MAX = 5.0e-4
@@ -41,18 +43,43 @@ class QuarterCarParams:
         Tyre stiffness [N/m], 100000.
     """
 
-    m_b: float = 400.0
-    m_w: float = 50.0
-    k_s: float = 15000.0
-    k_t: float = 100000.0
+    m_b: float = param(TABLE_1["m_b"], "kg", "Sprung (body) mass", positive=True)
+    m_w: float = param(TABLE_1["m_w"], "kg", "Unsprung (wheel) mass", positive=True)
+    k_s: float = param(TABLE_1["k_s"], "N/m", "Suspension spring stiffness", positive=True)
+    k_t: float = param(TABLE_1["k_t"], "N/m", "Tyre stiffness", positive=True)
 
     def __post_init__(self):
-        units = {"m_b": "kg", "m_w": "kg", "k_s": "N/m", "k_t": "N/m"}
-        for f in fields(self):
-            check_positive(f.name, getattr(self, f.name), units[f.name])
+        check_fields(self)
 
 
 DEFAULT_CAR = QuarterCarParams()
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Quarter-car state at the start time, from static equilibrium [m, m/s]."""
+
+    z2_0: float = param(0.0, "m", "Initial body displacement")
+    z1_0: float = param(0.0, "m", "Initial wheel displacement")
+    z2dot_0: float = param(0.0, "m/s", "Initial body velocity")
+    z1dot_0: float = param(0.0, "m/s", "Initial wheel velocity")
+
+    def __post_init__(self):
+        check_fields(self)
+
+    def as_tuple(self):
+        """The state vector (z2, z2dot, z1, z1dot) of `step`."""
+        return (self.z2_0, self.z2dot_0, self.z1_0, self.z1dot_0)
+
+
+@dataclass(frozen=True)
+class SolverParams:
+    """Integration settings of `step`: the largest RK4 sub-step h_sub_max [s]."""
+
+    h_sub_max: float = param(H_SUB_MAX, "s", "Largest RK4 sub-step inside a communication step", positive=True)
+
+    def __post_init__(self):
+        check_fields(self)
 
 
 def state_space(p=DEFAULT_CAR):
@@ -107,7 +134,7 @@ def step(x, force, q, h, p=DEFAULT_CAR, dfdv=0.0, f0=None, qdot=0.0, h_sub_max=H
     """Advance the quarter car over one communication step of length `h`.
 
     The inputs are held over the step (zero-order hold), with optional
-    refinements for a more accurate coupling (issue 9), used in this order:
+    refinements for a more accurate coupling (docs/performance.md), used in this order:
 
     * ``table = (vs, fs)``: the damper's force-velocity table for the held
       current (vs increasing).  F(t) is its piecewise-linear interpolation at
@@ -157,7 +184,7 @@ def step(x, force, q, h, p=DEFAULT_CAR, dfdv=0.0, f0=None, qdot=0.0, h_sub_max=H
     """
     if not h > 0.0 or not math.isfinite(h):
         check_finite("h", h, "s")
-        raise ValueError(f"h must be > 0 but was {h!r} (s)")
+        raise HersValueError(f"h must be > 0 but was {h!r} (s)")
     z2, v2, z1, v1 = x
     if table is not None:
         vs, fs = table
@@ -174,7 +201,7 @@ def step(x, force, q, h, p=DEFAULT_CAR, dfdv=0.0, f0=None, qdot=0.0, h_sub_max=H
             return force
     n = max(1, math.ceil(h / h_sub_max - 1e-9))
     if n > MAX_SUBSTEPS:
-        raise ValueError(f"a step of h = {h!r} s needs {n} RK4 sub-steps of h_sub_max = {h_sub_max!r} s; "
+        raise HersValueError(f"a step of h = {h!r} s needs {n} RK4 sub-steps of h_sub_max = {h_sub_max!r} s; "
                          f"at most {MAX_SUBSTEPS} are allowed: raise h_sub_max or shorten the step")
     dt = h / n
     ks, kt, ib, iw = p.k_s, p.k_t, 1.0 / p.m_b, 1.0 / p.m_w

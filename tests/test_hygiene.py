@@ -6,7 +6,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-STEP_PATH = ["errors", "hesa", "control", "vehicle", "road", "__init__"]
+STEP_PATH = ["errors", "constants", "quantity", "hesa", "damper", "control", "vehicle", "road", "__init__"]
+#: What cosim may import of hers_fmu: the analysis of result columns, and the shared constants (data only).
+COSIM_MAY_IMPORT = ("hers_fmu", "hers_fmu.metrics", "hers_fmu.constants")
 
 
 def _imports(path):
@@ -34,11 +36,16 @@ def test_hers_fmu_knows_nothing_of_fmi():
             assert not name.startswith(("fmpy", "pythonfmu", "cosim", "fmus")), f"{path.name} imports {name}"
 
 
-def test_cosim_uses_only_the_metrics_of_hers_fmu():
-    for path in (ROOT / "cosim").glob("*.py"):
+def test_cosim_reaches_the_physics_only_through_the_fmus():
+    for path in (ROOT / "cosim").rglob("*.py"):
         for name, _ in _imports(path):
             if name.startswith("hers_fmu"):
-                assert name == "hers_fmu" or name == "hers_fmu.metrics", f"{path.name} imports {name}"
+                assert name in COSIM_MAY_IMPORT, f"{path.name} imports {name}"
+
+
+def test_the_shared_constants_are_data_only():
+    """hers_fmu.constants may be imported by cosim because it holds numbers, not physics."""
+    assert list(_imports(ROOT / "hers_fmu" / "constants.py")) == []
 
 
 def test_only_the_repair_registers_fmpys_global_logger_proxy():

@@ -15,12 +15,12 @@ the step before, i.e. with the previous current (as hers_fmu.simulate does).
 from hers_slave import HersSlave
 
 from hers_fmu.control import LAW_IDS, ControllerParams, Measurement, command_current, law_name
+from hers_fmu.damper import DAMPERS, DamperParams
 from hers_fmu.hesa import (DEFAULT_HESA, N_TABLE, HesaParams, current_gain, damper_force, force_slope, generator,
                            in_fit_range, table_breakpoints, uncontrolled_force)
 
 _AT = "; belongs to the communication point whose inputs were set before the last doStep"
-#: Every ControllerParams field is a parameter of the same name.
-_CTRL_FIELDS = tuple(ControllerParams.__dataclass_fields__)
+_LINEAR = DAMPERS["linear"]
 
 
 class HersController(HersSlave):
@@ -34,54 +34,9 @@ class HersController(HersSlave):
         laws = {i: n for n, i in sorted(LAW_IDS.items(), key=lambda kv: kv[1])}
         self.integer("controller", "parameter", 1, "Control law: " + ", ".join(f"{i} = {n}" for i, n in laws.items()),
                      laws)
-        self.integer("damper", "parameter", 0, "Damper model: 0 = hesa (the HESA of Eq. 20), 1 = linear (viscous, F = c_lin vd; "
-                     "a conventional damper for comparison: the law and the generator are bypassed)",
-                     {0: "hesa", 1: "linear"})
-        self.real("c_lin", "parameter", 1500.0, "N.s/m",
-                  "Coefficient of the linear damper (assumed: 1500 N s/m, body damping ratio 0.31)", lo=0.0)
-        self.real("I_passive", "parameter", 0.0, "A", "Current of the passive law (0 = open circuit)", lo=0.0)
-        self.real("I_max", "parameter", 5.0, "A", "Largest admissible current", lo=0.0)
-        self.real("c_sky", "parameter", 2100.0, "N.s/m", "Skyhook coefficient (Sec. 5.2)", lo=0.0)
-        self.real("alpha", "parameter", 0.45, "1", "Skyhook blend alpha of Eq. 40-41", lo=0.0, hi=1.0)
-        self.real("k_s", "parameter", 15000.0, "N/m", "Spring stiffness the NPC, PDD and npc_harvest laws assume "
-                  "(Table 1)", positive=True)
-        c = ControllerParams()
-        self.real("c_gnd", "parameter", c.c_gnd, "N.s/m", "Groundhook coefficient (desired F = -c_gnd z1dot)", lo=0.0)
-        self.real("c_hyb", "parameter", c.c_hyb, "N.s/m", "Gain of the hybrid skyhook-groundhook law", lo=0.0)
-        self.real("alpha_hyb", "parameter", c.alpha_hyb, "1", "Hybrid weight: 1 = pure skyhook, 0 = pure groundhook",
-                  lo=0.0, hi=1.0)
-        self.real("f_cross", "parameter", c.f_cross, "Hz", "Mixed SH-ADD crossover frequency: sky-hook below, "
-                  "ADD above (default: lower invariant frequency of the Table 1 car's body acceleration)", lo=0.0)
-        self.real("k_t", "parameter", c.k_t, "N/m", "Tyre stiffness the LQR law assumes: z1 - q = F_tire / k_t "
-                  "(set it equal to QuarterCar.k_t)", positive=True)
-        for name, unit, text in [("lqr_fd", "N/m", "fd"), ("lqr_z2dot", "N.s/m", "z2dot"),
-                                 ("lqr_tire", "N/m", "tyre deflection z1 - q"), ("lqr_z1dot", "N.s/m", "z1dot")]:
-            self.real(name, "parameter", getattr(c, name), unit,
-                      f"Clipped-optimal LQR gain on {text} (F = lqr_fd fd + lqr_z2dot z2dot + lqr_tire (z1 - q) "
-                      f"+ lqr_z1dot z1dot; default designed on the Table 1 car, docs/controllers.md)")
-        self.real("w_harvest", "parameter", c.w_harvest, "1", "Harvest-aware NPC weight: I = (1 - w) I_npc + "
-                  "w I_harvest; 0 = NPC (comfort), 1 = largest instantaneous harvest", lo=0.0, hi=1.0)
-        h = DEFAULT_HESA
-        for name, unit, text, rng in [
-            ("comp_a2", "N.s2/m2", "Eq. 19 compression quadratic coefficient of vd^2", {}),
-            ("comp_a1", "N.s/m", "Eq. 19 compression quadratic coefficient of vd", {}),
-            ("comp_a0", "N", "Eq. 19 compression quadratic constant", {}),
-            ("c_comp", "N.s/m", "Eq. 19 compression linear slope (-v_blend < vd <= 0)", {"positive": True}),
-            ("c_ext", "N.s/m", "Eq. 19 extension linear slope (0 < vd <= v_blend)", {"positive": True}),
-            ("ext_a2", "N.s2/m2", "Eq. 19 extension quadratic coefficient of vd^2", {}),
-            ("ext_a1", "N.s/m", "Eq. 19 extension quadratic coefficient of vd", {}),
-            ("ext_a0", "N", "Eq. 19 extension quadratic constant", {}),
-            ("v_blend", "m/s", "Edge of the linear segment and of the Eq. 20 current blend", {"positive": True}),
-            ("v_fit", "m/s", "Edge of the fitted range; linear continuation beyond", {"positive": True}),
-            ("piston_area", "m2", "Piston area A (assumed: 50 mm bore)", {"positive": True}),
-            ("rod_area", "m2", "Rod area A_r (assumed: 20 mm rod)", {"positive": True}),
-            ("q_m", "m3/rev", "Hydraulic motor displacement (assumed)", {"positive": True}),
-            ("eta_m", "1", "Motor mechanical efficiency (assumed)", {"lo": 1e-6, "hi": 1.0}),
-            ("eta_v", "1", "Motor volumetric efficiency (assumed)", {"lo": 1e-6, "hi": 1.0}),
-            ("k_gen", "N.m/A", "Generator torque constant = EMF constant (calibrated to Fig. 7)", {"positive": True}),
-            ("r_int", "Ohm", "Generator winding resistance (assumed)", {"lo": 0.0}),
-        ]:
-            self.real(name, "parameter", getattr(h, name), unit, text, **rng)
+        self.parameters(DamperParams())
+        self.parameters(ControllerParams())
+        self.parameters(DEFAULT_HESA)
         for name, unit, text in [("fd", "m", "Suspension deflection z2 - z1"),
                                  ("vd", "m/s", "Suspension velocity z2dot - z1dot, > 0 in extension"),
                                  ("z2dot", "m/s", "Body velocity, up positive"),
@@ -111,10 +66,9 @@ class HersController(HersSlave):
         self._m = Measurement()
 
     def configure(self):
-        names = ("comp_a2", "comp_a1", "comp_a0", "c_comp", "c_ext", "ext_a2", "ext_a1", "ext_a0", "v_blend",
-                 "v_fit", "piston_area", "rod_area", "q_m", "eta_m", "eta_v", "k_gen", "r_int")
-        self._hesa = HesaParams(**{n: getattr(self, n) for n in names})
-        self._ctrl = ControllerParams(**{f: getattr(self, f) for f in _CTRL_FIELDS})
+        self.values_of(DamperParams)  # the dataclass's own check of damper and c_lin
+        self._hesa = self.values_of(HesaParams)
+        self._ctrl = self.values_of(ControllerParams)
         self._law = law_name(self.controller)
         # the table's velocities are fixed; its forces are F_d(v) + K(v) I for the held current
         self._table_vd = table_breakpoints(self._hesa)
@@ -123,7 +77,7 @@ class HersController(HersSlave):
             setattr(self, f"fv_vd_{j}", v)
 
     def update_outputs(self):
-        if self.damper == 1:
+        if self.damper == _LINEAR:
             return self._linear()
         m, hp = self._m, self._hesa
         m.fd, m.vd, m.z2dot, m.z1dot, m.z2ddot = self.fd, self.vd, self.z2dot, self.z1dot, self.z2ddot

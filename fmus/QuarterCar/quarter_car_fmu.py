@@ -4,7 +4,7 @@ Inputs are held over the step.  Optional refinements, both off while the
 inputs keep their start value 0:
 * fv_vd_j, fv_F_j (j = 1..17): the damper's force-velocity table for the
   held current; with increasing velocities the force inside the step is its
-  interpolation at vd(t), the damper's real shape treated implicitly (issue 9);
+  interpolation at vd(t), the damper's real shape treated implicitly (docs/performance.md);
 * else dF_dvd > 0: the damper force follows the controller's tangent
   F(t) = F_0 + dF_dvd vd(t) inside the step; connect F_0 and dF_dvd together;
 * qdot: the road is held as a ramp q(t) = q + qdot (t - t_k).
@@ -15,8 +15,8 @@ import math
 
 from hers_slave import HersSlave
 
-from hers_fmu.hesa import N_TABLE
-from hers_fmu.vehicle import H_SUB_MAX, QuarterCarParams, table_force, accelerations, step
+from hers_fmu.constants import N_TABLE
+from hers_fmu.vehicle import InitialState, QuarterCarParams, SolverParams, accelerations, step, table_force
 
 
 class QuarterCar(HersSlave):
@@ -25,15 +25,9 @@ class QuarterCar(HersSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.real("m_b", "parameter", 400.0, "kg", "Sprung (body) mass", positive=True)
-        self.real("m_w", "parameter", 50.0, "kg", "Unsprung (wheel) mass", positive=True)
-        self.real("k_s", "parameter", 15000.0, "N/m", "Suspension spring stiffness", positive=True)
-        self.real("k_t", "parameter", 100000.0, "N/m", "Tyre stiffness", positive=True)
-        for name, unit, text in [("z2_0", "m", "Initial body displacement"), ("z1_0", "m", "Initial wheel displacement"),
-                                 ("z2dot_0", "m/s", "Initial body velocity"), ("z1dot_0", "m/s", "Initial wheel velocity")]:
-            self.real(name, "parameter", 0.0, unit, text)
-        self.real("h_sub_max", "parameter", H_SUB_MAX, "s", "Largest RK4 sub-step inside a communication step",
-                  positive=True)
+        self.parameters(QuarterCarParams())
+        self.parameters(InitialState())
+        self.parameters(SolverParams())
         self.real("F", "input", 0.0, "N", "Damper force, positive in tension (acts -F on body, +F on wheel)")
         self.real("q", "input", 0.0, "m", "Road displacement under the tyre, up positive")
         self.real("dF_dvd", "input", 0.0, "N.s/m", "Optional damper slope; > 0 makes the damper implicit in the step",
@@ -54,7 +48,7 @@ class QuarterCar(HersSlave):
             self.real(name, "output", 0.0, unit, text + " at the end of the last step")
 
     def configure(self):
-        self._p = QuarterCarParams(m_b=self.m_b, m_w=self.m_w, k_s=self.k_s, k_t=self.k_t)
+        self._p = self.values_of(QuarterCarParams)
         self._tv = [f"fv_vd_{j}" for j in range(1, N_TABLE + 1)]
         self._tf = [f"fv_F_{j}" for j in range(1, N_TABLE + 1)]
 
@@ -83,7 +77,7 @@ class QuarterCar(HersSlave):
         self.F_tire = self.k_t * (x[2] - q)
 
     def update_outputs(self):
-        x = (self.z2_0, self.z2dot_0, self.z1_0, self.z1dot_0)
+        x = self.values_of(InitialState).as_tuple()
         self.vd = x[1] - x[3]
         a2, a1 = accelerations(x, self._force(), self.q, self._p)
         self._publish(x, a2, a1, self.q)
