@@ -34,7 +34,8 @@ import numpy as np  # noqa: E402
 from cosim.master import Master, _Unit  # noqa: E402
 from cosim.run import system_of  # noqa: E402
 from cosim.scenario import load_scenario  # noqa: E402
-from cosim.sweep import _pin_components, _worker_cache, load_sweep, read_table, run_sweep  # noqa: E402
+from cosim.sweep import load_sweep, read_table, run_sweep  # noqa: E402
+from cosim.sweep.runner import pin_components, worker_cache  # noqa: E402
 
 BASE = ROOT / "cosim" / "scenarios" / "random_C_20.toml"
 
@@ -167,7 +168,7 @@ class ResetMaster(Master):
 
 
 def bench_reset(fmu_dir, n_runs=12):
-    cache = _worker_cache()
+    cache = worker_cache()
     print()
     print(f"FMU reset vs re-instantiation, {n_runs} runs each (the first of each kind not counted), "
           f"random road, NPC:")
@@ -176,7 +177,7 @@ def bench_reset(fmu_dir, n_runs=12):
     print("|---|---|---|---|---|---|")
     for stop in (0.01, 1.0, 10.0):
         sc = load_scenario(BASE, fmu_dir=fmu_dir, overrides={"scenario": {"stop_time": stop, "t_metrics_from": 0.0}})
-        _pin_components(sc)
+        pin_components(sc)
         vals = sc.variant_values("npc")
         rm = ResetMaster(system_of(sc), sc.step, sc.stop_time, values=vals, cache=cache)
         ta, tb, same = [], [], True
@@ -197,11 +198,11 @@ def bench_reset(fmu_dir, n_runs=12):
               f"{100 * (a - b) / a:.1f} | {same} |", flush=True)
     # what re-instantiation costs, piece by piece (median over runs)
     sc = load_scenario(BASE, fmu_dir=fmu_dir, overrides={"scenario": {"stop_time": 0.01, "t_metrics_from": 0.0}})
-    _pin_components(sc)
+    pin_components(sc)
     t_load = []
     for _ in range(8):
         t = time.perf_counter()
-        _pin_components(load_scenario(BASE, fmu_dir=fmu_dir, overrides={"road": {"seed": 3}}))
+        pin_components(load_scenario(BASE, fmu_dir=fmu_dir, overrides={"road": {"seed": 3}}))
         t_load.append(time.perf_counter() - t)
     print(f"for scale: load_scenario + pinning, done once per run by a sweep worker: "
           f"{1e3 * np.median(t_load):.1f} ms/run")

@@ -1,0 +1,110 @@
+"""A validated sweep: its parameter points, and every run as a task for a worker."""
+import hashlib
+import itertools
+import json
+import math
+import random as _random
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from hers_fmu.constants import ISO_8608_GQ
+
+from ..scenario import ScenarioError
+
+__all__ = ["Sweep", "SweepError", "ROAD_CLASSES", "overrides_of"]
+
+#: ISO 8608 road class letter -> G_q(n0) [m^3] (defined once, in hers_fmu.constants).
+ROAD_CLASSES = ISO_8608_GQ
+
+
+class SweepError(ScenarioError):
+    """A sweep file is invalid; the message names the file and the key."""
+
+
+@dataclass
+class Sweep:
+    """A validated sweep (see the package docstring for the file format)."""
+
+    path: Path
+    name: str
+    description: str
+    scenario: Path
+    controllers: list
+    seeds: list
+    fixed: dict
+    grid: dict
+    random: dict
+    samples: int
+    sampling_seed: int
+    plot: dict
+    fmu_dir: str = None
+    scenario_sha: str = ""
+    system_sha: str = ""
+    params: list = field(default_factory=list)
+
+    def points(self):
+        """The parameter points: dicts key -> value, grid product crossed with the random samples."""
+        keys = list(self.grid)
+        grid = [dict(zip(keys, combo)) for combo in itertools.product(*(self.grid[k] for k in keys))]
+        if not self.random:
+            return grid
+        rng = _random.Random(self.sampling_seed)
+        draws = [{k: _draw(rng, spec) for k, spec in self.random.items()} for _ in range(self.samples)]
+        return [dict(g, **d) for d in draws for g in grid]
+
+    def runs(self):
+        """Every run (a task dict for `runner.run_task`), in table order, duplicates removed."""
+        tasks, seen = [], set()
+        for point in self.points():
+            for ctl in self.controllers:
+                for seed in self.seeds:
+                    task = self._task(point, ctl, seed)
+                    if task["run_id"] not in seen:
+                        seen.add(task["run_id"])
+                        tasks.append(task)
+        return tasks
+
+    def _task(self, point, ctl, seed):
+        params = {k: (v if _applies(k, ctl) else None) for k, v in point.items()}
+        assign = dict(self.fixed)
+        assign.update({k: v for k, v in params.items() if v is not None})
+        assign["road.seed"] = seed
+        overrides = overrides_of(assign)
+        run_id = hashlib.sha1(json.dumps({"scenario": self.scenario_sha, "controller": ctl,
+                                          "overrides": overrides}, sort_keys=True).encode()).hexdigest()[:12]
+        cols = {}
+        for k in self.params:
+            cols[k] = params.get(k)
+            if k == "road.class":
+                cols["road.Gq"] = ROAD_CLASSES[params[k]] if params.get(k) is not None else None
+        return {"run_id": run_id, "controller": ctl, "seed": seed, "params": cols, "scenario": str(self.scenario),
+                "fmu_dir": self.fmu_dir, "overrides": overrides, "system_sha": self.system_sha}
+
+
+def _applies(key, controller):
+    """A controllers.NAME.* parameter applies to the runs of NAME only."""
+    parts = key.split(".")
+    return not (parts[0] == "controllers" and parts[1] != controller)
+
+
+def _draw(rng, spec):
+    d = spec["dist"]
+    if d == "uniform":
+        return rng.uniform(spec["low"], spec["high"])
+    if d == "loguniform":
+        return math.exp(rng.uniform(math.log(spec["low"]), math.log(spec["high"])))
+    return spec["values"][rng.randrange(len(spec["values"]))]
+
+
+def overrides_of(assign):
+    """{"road.v0": 20.0, "controllers.npc.I_max": 4.0, ...} -> the nested `load_scenario` overrides."""
+    out = {}
+    for key, value in assign.items():
+        parts = key.split(".")
+        if parts == ["road", "class"]:
+            parts, value = ["road", "Gq"], ROAD_CLASSES[value]
+        table = out
+        for p in parts[:-1]:
+            table = table.setdefault(p, {})
+        table[parts[-1]] = value
+    return out
