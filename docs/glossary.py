@@ -1,0 +1,133 @@
+"""Write docs/glossary.md: one row per quantity, from the declarations themselves.
+
+    python build_fmu.py && python docs/glossary.py [FMU_DIR]
+
+Parameters come from the dataclass fields of hers_fmu (hers_fmu.quantity), signals from the built FMUs'
+model descriptions, scenario keys from cosim.scenario.SECTIONS, CSV columns from cosim.results' naming and
+metric keys from hers_fmu.metrics.summary.  tests/test_glossary.py checks that the committed page is what
+this script writes, so the page cannot drift from the code.
+"""
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from cosim.run import METRIC_COLUMNS  # noqa: E402
+from cosim.scenario import SECTIONS  # noqa: E402
+from hers_fmu import metrics  # noqa: E402
+from hers_fmu.control import ControllerParams  # noqa: E402
+from hers_fmu.damper import DamperParams  # noqa: E402
+from hers_fmu.hesa import HesaParams  # noqa: E402
+from hers_fmu.quantity import quantities  # noqa: E402
+from hers_fmu.road import RoadParams  # noqa: E402
+from hers_fmu.vehicle import InitialState, QuarterCarParams, SolverParams  # noqa: E402
+
+MODELS = ("HersController", "QuarterCar", "Road")
+#: FMU -> the dataclasses its parameters are declared by.
+DECLARED_BY = {"HersController": (DamperParams, ControllerParams, HesaParams),
+               "QuarterCar": (QuarterCarParams, InitialState, SolverParams), "Road": (RoadParams,)}
+#: Signals (and the parameters that are not dataclass fields): the paper's symbol and the hers_fmu name.
+SIGNALS = {
+    "controller": ("", "control.LAWS (registry name; the id is control.LAW_IDS)"),
+    "h_preview": ("", "the h of road.Road.slope(t, h) before the first step"),
+    "fd": ("f_d = z2 - z1", "control.Measurement.fd"), "vd": ("v_d = z2' - z1'", "control.Measurement.vd"),
+    "z2dot": ("z2'", "control.Measurement.z2dot; vehicle.step state x[1]"),
+    "z1dot": ("z1'", "control.Measurement.z1dot; vehicle.step state x[3]"),
+    "z2ddot": ("z2''", "control.Measurement.z2ddot; vehicle.accelerations()[0]"),
+    "z1ddot": ("z1''", "vehicle.accelerations()[1]"),
+    "F_tire": ("k_t (z1 - q)", "control.Measurement.tire_defl = F_tire / k_t"),
+    "F": ("F", "hesa.damper_force(vd, I), Eq. 20; vehicle.step(force)"),
+    "I": ("I", "control.command_current"), "P_net": ("P_net = (k_s f_d + F) v_d, Eq. 27", ""),
+    "P_mech": ("F v_d", ""), "P_elec": ("I (V_e - r_int I)", "hesa.generator().p_elec"),
+    "dF_dvd": ("dF/dv_d", "hesa.force_slope; vehicle.step(dfdv)"), "F_0": ("F - dF/dv_d v_d", "vehicle.step(f0)"),
+    "fv_vd_j": ("", "hesa.table_breakpoints; vehicle.step(table)"),
+    "fv_F_j": ("", "hesa.damper_force at the breakpoints; vehicle.step(table)"),
+    "in_fit_range": ("|v_d| <= v_fit", "hesa.in_fit_range"),
+    "current_feasible": ("V_e >= r_int I", "hesa.generator().feasible"),
+    "z2": ("z2", "vehicle.step state x[0]"), "z1": ("z1", "vehicle.step state x[2]"),
+    "q": ("q", "road.Road.value(t); vehicle.step(q)"), "qdot": ("q'", "road.Road.slope(t, h); vehicle.step(qdot)"),
+}
+#: Paper symbols of the parameters that have one (Eq. 1, 17-20, 39-43).
+PARAM_SYMBOLS = {"m_b": "m_b", "m_w": "m_w", "k_s": "k_s", "k_t": "k_t", "c_sky": "c_sky (Eq. 39-41)",
+                 "alpha": "alpha (Eq. 40-41)", "Gq": "G_q(n_0) (Eq. 43)", "f0": "f_0 (Eq. 43)", "n0": "n_0",
+                 "v0": "v (Eq. 42-43)", "a": "a (Eq. 42)", "l": "l (Eq. 42)", "piston_area": "A (Eq. 6)",
+                 "rod_area": "A_r (Eq. 6)", "q_m": "q_m (Eq. 15)", "eta_m": "eta_m (Eq. 15)",
+                 "eta_v": "eta_v (Eq. 15)", "k_gen": "k_t = k_v (Eq. 16)", "I_max": "I_max", "v_blend": "0.05 (Eq. 20)",
+                 "comp_a2": "Eq. 19", "comp_a1": "Eq. 19", "comp_a0": "Eq. 19", "c_comp": "Eq. 19", "c_ext": "Eq. 19",
+                 "ext_a2": "Eq. 19", "ext_a1": "Eq. 19", "ext_a0": "Eq. 19"}
+_TABLE = re.compile(r"^(fv_(?:vd|F))_(\d+)$")
+
+
+def _metric_keys():
+    """Result column -> metric keys it feeds (hers_fmu.metrics.summary on a probe signal)."""
+    t = np.arange(2000) * 1e-3
+    out = {}
+    for col, key in METRIC_COLUMNS.items():
+        probe = {"time": t, key: np.ones_like(t)}
+        if key in ("F", "vd"):
+            probe = {"time": t, "F": np.ones_like(t), "vd": np.ones_like(t)}
+        out[col] = sorted(metrics.summary(probe))
+    return out
+
+
+def rows(fmu_dir):
+    from fmpy import read_model_description
+    section_of = {comp: sec for sec, comp in SECTIONS.items()}
+    keys_of = _metric_keys()
+    lines = []
+    for model in MODELS:
+        md = read_model_description(str(Path(fmu_dir) / f"{model}.fmu"))
+        declared = {name: cls.__name__ for cls in DECLARED_BY[model] for name, _ in quantities(cls)}
+        seen = set()
+        for v in md.modelVariables:
+            m = _TABLE.match(v.name)
+            name = f"{m.group(1)}_j (j = 1..17)" if m else v.name
+            key = f"{m.group(1)}_j" if m else v.name
+            if name in seen:
+                continue
+            seen.add(name)
+            symbol, lib = SIGNALS.get(key, ("", ""))
+            if v.name in declared:
+                lib = f"{declared[v.name]}.{v.name}"
+                symbol = PARAM_SYMBOLS.get(v.name, "")
+            scenario = f"{section_of[model]}.{v.name}" if v.causality == "parameter" else ""
+            col = f"{model}.{key} [{v.unit or '1'}]" if v.causality == "output" else ""
+            mkeys = ", ".join(keys_of.get(f"{model}.{v.name}", []))
+            meaning = (v.description or "").split("; belongs to")[0].replace("|", "/")
+            lines.append((model, name, v.causality, v.unit or "", symbol, meaning, lib, scenario, col, mkeys))
+    return lines
+
+
+def render(fmu_dir):
+    out = [
+        "# Glossary",
+        "",
+        "One row per quantity of the three FMUs: the paper's symbol, the name in `hers_fmu`, the FMU variable,",
+        "the scenario key, the result CSV column and the metric keys it feeds, with its unit. Generated by",
+        "`python docs/glossary.py` from the declarations; do not edit by hand.",
+        "",
+        "Spelling and units. Prose and plots say *tyre* and write units as `m/s^2`, `N s/m`. Identifiers keep",
+        "the FMU interface's spelling (`F_tire`, `lqr_tire`; the library's `tire_defl` follows them) and the FMU",
+        "unit names are FMI-style (`m/s2`, `N.s/m`); metric keys end in their unit (`_m_s2`, `_W`,",
+        "`tyre_load_ratio_1`). Units in the CSV header are the FMU's.",
+        "",
+        "| FMU | variable | causality | unit | symbol | meaning | hers_fmu | scenario key | CSV column | metric keys |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for row in rows(fmu_dir):
+        out.append("| " + " | ".join(f"`{c}`" if c and i in (1, 6, 7, 8, 9) else c for i, c in enumerate(row))
+                   + " |")
+    out += ["", "Metrics (`hers_fmu.metrics.summary`, in each run's JSON and each sweep row):", ""]
+    out += [f"- `{k}`" for k in sorted({k for ks in _metric_keys().values() for k in ks})]
+    return "\n".join(out) + "\n"
+
+
+if __name__ == "__main__":
+    fmus = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "fmus"
+    target = ROOT / "docs" / "glossary.md"
+    target.write_text(render(fmus))
+    print(f"wrote {target}")
