@@ -98,10 +98,14 @@ class RoadParams:
         return cls(profile="random", Gq=ISO_8608_GQ[road_class], **kw)
 
 
-def bump(t, a=0.1, l=5.0, v0=20.0):
-    """Bump of Eq. 42 and its velocity: (q [m], qdot [m/s]) at time t [s]."""
-    w = 2.0 * math.pi * v0 / l
-    if t < 0.0 or t > l / v0:
+def bump(t, a=0.1, length=5.0, v0=20.0):
+    """Bump of Eq. 42 and its velocity: (q [m], qdot [m/s]) at time t [s].
+
+    `a` is the height [m], `length` the bump length l of Eq. 42 [m] (the Road
+    FMU's parameter ``l``), `v0` the speed [m/s].
+    """
+    w = 2.0 * math.pi * v0 / length
+    if t < 0.0 or t > length / v0:
         return 0.0, 0.0
     return 0.5 * a * (1.0 - math.cos(w * t)), 0.5 * a * w * math.sin(w * t)
 
