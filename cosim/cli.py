@@ -184,7 +184,7 @@ def _reproduce(args):
 
 
 def _benchmark(args):
-    from .benchmark import benchmark
+    from .ranking import benchmark
     report = benchmark(out_dir=args.out, fmu_dir=args.fmus, quick=args.quick, workers=args.workers)
     print(report.read_text().split("\n\n")[2])
     print(f"wrote {report}")

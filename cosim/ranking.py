@@ -1,4 +1,4 @@
-"""`hers-cosim benchmark`: every control law on the same vehicle and roads, as one ranked trade-off.
+"""`hers-cosim benchmark`, the controller benchmark: every control law on the same vehicle and roads, as one ranked trade-off.
 
 The runs are a sweep (cosim/sweeps/benchmark.toml: ISO 8608 classes A-D x
 10/20/30 m/s x every law and baseline x 3 road realisations), run by the sweep
