@@ -23,7 +23,6 @@ This is a benchmark: it prints figures and asserts nothing.
 import argparse
 import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile

@@ -6,7 +6,6 @@ ambiguous, so the open-circuit HESA (I = 0), the fixed loads 3 A and 5 A and
 a conventional linear damper are all reported.  No parameter is tuned to
 hit a number.
 """
-import math
 import time as _time
 from pathlib import Path
 

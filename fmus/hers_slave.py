@@ -354,8 +354,8 @@ class HersSlave(Fmi2Slave):
             return {"__invalid__": f"the serialized FMU state is corrupt ({type(e).__name__}: {e})"}
 
     # ---- model description: units, ranges, InitialUnknowns, capabilities ----------------
-    def to_xml(self, model_options=dict()):
-        root = super().to_xml(model_options)
+    def to_xml(self, model_options=None):
+        root = super().to_xml({} if model_options is None else model_options)
         cs = root.find("CoSimulation")
         cs.set("canGetAndSetFMUstate", "true")
         cs.set("canSerializeFMUstate", "true")

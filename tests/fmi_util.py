@@ -1,5 +1,4 @@
 """Small helpers to drive one FMU through fmpy's FMU2Slave in tests."""
-import ctypes
 
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException

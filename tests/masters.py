@@ -119,7 +119,6 @@ class Trace(dict):
 # ------------------------------------------------------------------------------------------------
 
 # The exit fix for pythonfmu 0.7 lives in cosim.master (every host process cosim runs needs it).
-from cosim.master import _loaded_libraries as loaded_libraries  # noqa: E402
 from cosim.master import defuse_pythonfmu_exit  # noqa: E402,F401
 
 

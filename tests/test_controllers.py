@@ -16,7 +16,7 @@ from fmi_util import Instance
 from hers_fmu import HersValueError
 from hers_fmu.control import (F_CROSS_TABLE1, LAW_IDS, LAWS, LQR_GAINS, NEEDS, ControllerParams, Measurement,
                               command_current)
-from hers_fmu.hesa import DEFAULT_HESA, damper_force, generator, uncontrolled_force
+from hers_fmu.hesa import damper_force, generator
 from hers_fmu.road import Road, RoadParams
 from hers_fmu.simulate import simulate
 from hers_fmu.vehicle import DEFAULT_CAR
