@@ -97,14 +97,19 @@ class HersSlave(Fmi2Slave):
         self._declare(Boolean, name, causality, start, description, variability,
                       ("Boolean", causality, None, None, None, False))
 
-    def parameters(self, params):
+    def parameters(self, params, names=None):
         """Declare one parameter per declared field of the dataclass instance `params` (hers_fmu.quantity).
 
         Unit, description and range come from the field's declaration; the
         instance's value is the start value.  A field with named choices (a
         str holding the meaning) becomes an Integer holding the value.
+        `names` declares only those fields (in field order): a field added to
+        a dataclass later is declared after the FMU's other variables, so that
+        no existing value reference moves.
         """
         for name, q in quantities(params):
+            if names is not None and name not in names:
+                continue
             value = getattr(params, name)
             if q.kind == "Integer" and q.choices is not None:
                 start = {v: k for k, v in q.choices.items()}[value] if isinstance(value, str) else value

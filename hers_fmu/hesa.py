@@ -5,7 +5,8 @@ The force is split as in Eq. 12-13 and 20:
     F(vd, I) = F_d(vd) + K(vd) * I
 
 * ``F_d`` is the uncontrollable part, the piecewise fit of Eq. 19, extended
-  C1-continuously past the fitted range (see `uncontrolled_force`).
+  C1-continuously past the fitted range (see `uncontrolled_force`), times
+  the design scale ``fd_scale`` (1, the published HESA, by default).
 * ``K(vd) * I`` is the generator part of Eq. 18 with the low-speed blend of
   Eq. 20: ``K = -G A s(vd)`` in compression, ``+G A_a s(vd)`` in extension,
   ``G = 2 pi k_gen / (q_m eta_m)`` (Eq. 17) and ``s = min(1, |vd| / v_blend)``.
@@ -84,6 +85,14 @@ class HesaParams:
         Eq. 16 equals k_t for a permanent-magnet machine, so it is not separate.
     r_int : float
         Assumed generator winding resistance [Ohm], for the harvested power.
+    fd_scale : float
+        Design scale s_d of the uncontrollable part [1]: ``F_d = s_d *
+        Eq. 19`` (and its extension past the fit).  1 (default) is the
+        published HESA; s_d < 1 stands for proportionally lower hydraulic
+        losses of the rectifier check valves, pipes and accumulators (Eq. 11-12),
+        s_d > 1 for higher ones.  The current part K(vd) I is not scaled: its
+        gain is set by k_gen (or q_m) and its reach by I_max
+        (docs/conventions.md, "Design parameters").
     """
 
     comp_a2: float = param(737.52, "N.s2/m2", "Eq. 19 compression quadratic coefficient of vd^2")
@@ -105,6 +114,9 @@ class HesaParams:
     k_gen: float = param(0.2014, "N.m/A", "Generator torque constant = EMF constant (calibrated to Fig. 7)",
                          positive=True)
     r_int: float = param(1.0, "Ohm", "Generator winding resistance (assumed)", lo=0.0)
+    fd_scale: float = param(1.0, "1", "Design scale of the uncontrollable force F_d of Eq. 19 (1 = published; "
+                            "< 1 = lower hydraulic losses of check valves, pipes and accumulators)",
+                            positive=True, hi=10.0)
 
     def __post_init__(self):
         vb = check_positive("v_blend", self.v_blend, "m/s")
@@ -144,7 +156,7 @@ DEFAULT_HESA = HesaParams()
 
 
 def uncontrolled_force(vd, p=DEFAULT_HESA):
-    """Uncontrollable force F_d(vd) of Eq. 19, C1-extended past the fitted range [N].
+    """Uncontrollable force F_d(vd) of Eq. 19, C1-extended past the fitted range, times fd_scale [N].
 
     Parameters
     ----------
@@ -156,8 +168,15 @@ def uncontrolled_force(vd, p=DEFAULT_HESA):
     -------
     float
         F_d [N], positive in tension; F_d vd >= 0.  For |vd| > p.v_fit the fit
-        is continued as a straight line with its slope at +-v_fit.
+        is continued as a straight line with its slope at +-v_fit.  The whole
+        curve is multiplied by ``p.fd_scale`` (1 for the published HESA, which
+        leaves every value bit for bit as it was).
     """
+    return p.fd_scale * _eq19(vd, p)
+
+
+def _eq19(vd, p):
+    """Eq. 19 as fitted on [-v_fit, v_fit], continued linearly beyond [N] (unscaled)."""
     if vd > 0.0:
         if vd <= p.v_blend:
             return p.c_ext * vd
@@ -212,6 +231,7 @@ def force_slope(vd, current, p=DEFAULT_HESA):
     """Local slope dF/dvd of Eq. 20 at fixed current [N s/m], always > 0.
 
     At vd = 0 the compression side is used, as Eq. 19 assigns vd = 0 to it.
+    The F_d part of the slope is multiplied by ``p.fd_scale``, the current part is not.
     Used by the implicit damper coupling (docs/performance.md): a plant may integrate
     ``F(t) ~= F_k + dF/dvd (vd(t) - vd_k)`` over a step.
     """
@@ -219,15 +239,15 @@ def force_slope(vd, current, p=DEFAULT_HESA):
         _raise_vd_current(vd, current)
     if vd > 0.0:
         if vd <= p.v_blend:
-            return p.c_ext + p.G * p.annulus_area * current / p.v_blend
+            return p.fd_scale * p.c_ext + p.G * p.annulus_area * current / p.v_blend
         if vd <= p.v_fit:
-            return p.ext_a1 + 2.0 * p.ext_a2 * vd
-        return p._slope_ext_fit()
+            return p.fd_scale * (p.ext_a1 + 2.0 * p.ext_a2 * vd)
+        return p.fd_scale * p._slope_ext_fit()
     if vd > -p.v_blend:
-        return p.c_comp + p.G * p.piston_area * current / p.v_blend
+        return p.fd_scale * p.c_comp + p.G * p.piston_area * current / p.v_blend
     if vd >= -p.v_fit:
-        return p.comp_a1 + 2.0 * p.comp_a2 * vd
-    return p._slope_comp_fit()
+        return p.fd_scale * (p.comp_a1 + 2.0 * p.comp_a2 * vd)
+    return p.fd_scale * p._slope_comp_fit()
 
 
 def current_for_force(force, vd, i_max, p=DEFAULT_HESA):

@@ -264,7 +264,8 @@ def test_non_finite_input_is_error(fmu_dir, name, var, bad):
 
 
 PARAMS = [("HersController", "k_s", math.nan), ("HersController", "I_max", -1.0), ("HersController", "alpha", 2.0),
-          ("HersController", "k_gen", math.inf), ("QuarterCar", "m_b", 0.0), ("QuarterCar", "m_w", -5.0),
+          ("HersController", "k_gen", math.inf), ("HersController", "fd_scale", 0.0),
+          ("HersController", "fd_scale", 20.0), ("QuarterCar", "m_b", 0.0), ("QuarterCar", "m_w", -5.0),
           ("QuarterCar", "k_t", 0.0), ("QuarterCar", "k_s", math.nan), ("Road", "v0", 0.0), ("Road", "Gq", math.nan),
           ("Road", "l", -1.0)]
 

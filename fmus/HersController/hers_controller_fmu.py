@@ -18,9 +18,13 @@ from hers_fmu.control import LAW_IDS, ControllerParams, Measurement, command_cur
 from hers_fmu.damper import DAMPERS, DamperParams
 from hers_fmu.hesa import (DEFAULT_HESA, N_TABLE, HesaParams, current_gain, damper_force, force_slope, generator,
                            in_fit_range, table_breakpoints, uncontrolled_force)
+from hers_fmu.quantity import quantities
 
 _AT = "; belongs to the communication point whose inputs were set before the last doStep"
 _LINEAR = DAMPERS["linear"]
+#: HesaParams fields added after the first published interface: declared after every other variable, so that
+#: the value references of the earlier variables stay as they were (docs/interface.md).
+_HESA_APPENDED = ("fd_scale",)
 
 
 class HersController(HersSlave):
@@ -36,7 +40,7 @@ class HersController(HersSlave):
                      laws)
         self.parameters(DamperParams())
         self.parameters(ControllerParams())
-        self.parameters(DEFAULT_HESA)
+        self.parameters(DEFAULT_HESA, names=[n for n, _ in quantities(HesaParams) if n not in _HESA_APPENDED])
         for name, unit, text in [("fd", "m", "Suspension deflection z2 - z1"),
                                  ("vd", "m/s", "Suspension velocity z2dot - z1dot, > 0 in extension"),
                                  ("z2dot", "m/s", "Body velocity, up positive"),
@@ -63,6 +67,7 @@ class HersController(HersSlave):
         self.boolean("in_fit_range", "output", True, "True where |vd| <= v_fit (Eq. 19 used as fitted)" + _AT)
         self.boolean("current_feasible", "output", True,
                      "False where the EMF cannot drive I through the winding (P_elec = 0)" + _AT)
+        self.parameters(DEFAULT_HESA, names=_HESA_APPENDED)
         self._m = Measurement()
 
     def configure(self):

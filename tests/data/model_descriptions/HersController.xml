@@ -309,6 +309,9 @@
 		<ScalarVariable name="current_feasible" valueReference="83" description="False where the EMF cannot drive I through the winding (P_elec = 0); belongs to the communication point whose inputs were set before the last doStep" causality="output" variability="discrete" initial="calculated">
 			<Boolean/>
 		</ScalarVariable>
+		<ScalarVariable name="fd_scale" valueReference="84" description="Design scale of the uncontrollable force F_d of Eq. 19 (1 = published; &lt; 1 = lower hydraulic losses of check valves, pipes and accumulators)" causality="parameter" variability="fixed">
+			<Real start="1.0" unit="1" min="1e-09" max="10.0"/>
+		</ScalarVariable>
 	</ModelVariables>
 	<ModelStructure>
 		<Outputs>
