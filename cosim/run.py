@@ -19,7 +19,7 @@ __all__ = ["RunOutput", "run_variant", "compare", "metrics_of", "system_of"]
 #: Result column -> metric input name.
 METRIC_COLUMNS = {"QuarterCar.z2ddot": "z2ddot", "QuarterCar.fd": "fd", "QuarterCar.F_tire": "F_tire",
                   "HersController.F": "F", "QuarterCar.vd": "vd", "HersController.P_elec": "P_elec",
-                  "HersController.I": "I"}
+                  "HersController.I": "I", "HersController.P_net": "P_net"}
 
 
 @dataclass

@@ -58,7 +58,7 @@ PARAM_SYMBOLS = {"m_b": "m_b", "m_w": "m_w", "k_s": "k_s", "k_t": "k_t", "c_sky"
                  "rod_area": "A_r (Eq. 6)", "q_m": "q_m (Eq. 15)", "eta_m": "eta_m (Eq. 15)",
                  "eta_v": "eta_v (Eq. 15)", "k_gen": "k_t = k_v (Eq. 16)", "I_max": "I_max", "v_blend": "0.05 (Eq. 20)",
                  "comp_a2": "Eq. 19", "comp_a1": "Eq. 19", "comp_a0": "Eq. 19", "c_comp": "Eq. 19", "c_ext": "Eq. 19",
-                 "ext_a2": "Eq. 19", "ext_a1": "Eq. 19", "ext_a0": "Eq. 19"}
+                 "ext_a2": "Eq. 19", "ext_a1": "Eq. 19", "ext_a0": "Eq. 19", "fd_scale": "s_d (F_d = s_d Eq. 19)"}
 _TABLE = re.compile(r"^(fv_(?:vd|F))_(\d+)$")
 
 

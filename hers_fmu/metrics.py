@@ -99,7 +99,7 @@ def summary(result, m_b=TABLE_1["m_b"], m_w=TABLE_1["m_w"], t_from=0.0):
     result : mapping of str -> array
         Columns of a run: ``time`` [s] (uniform), and where present ``z2ddot``
         [m/s^2], ``fd`` [m], ``F_tire`` [N], ``F`` [N], ``vd`` [m/s],
-        ``P_elec`` [W], ``I`` [A].
+        ``P_elec`` [W], ``I`` [A], ``P_net`` [W] (Eq. 27).
     t_from : float
         Ignore samples before this time [s] (start-up transient).
 
@@ -131,4 +131,7 @@ def summary(result, m_b=TABLE_1["m_b"], m_w=TABLE_1["m_w"], t_from=0.0):
         out["mean_p_elec_W"] = mean_power(col["P_elec"])
     if "I" in col:
         out["mean_I_A"] = float(np.mean(col["I"]))
+    if "P_net" in col:
+        # mean (k_s fd + F) vd = mean F vd + the spring's energy change over the window / its length
+        out["mean_p_net_W"] = mean_power(col["P_net"])
     return out
