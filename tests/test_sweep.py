@@ -14,6 +14,7 @@ from cosim.sweep import ROAD_CLASSES, load_sweep, plot_sweep, read_table, run_sw
 
 ROOT = Path(__file__).resolve().parent.parent
 BASE = ROOT / "cosim" / "scenarios" / "random_C_20.toml"
+BUMP = ROOT / "cosim" / "scenarios" / "bump.toml"
 SWEEPS = sorted((ROOT / "cosim" / "sweeps").glob("*.toml"))
 
 SMALL = f"""
@@ -148,9 +149,20 @@ def test_a_failing_run_is_recorded_in_its_row(tmp_path, fmu_dir, capsys):
      "sweep.samples"),
     ('[sweep]\nscenario = "nowhere.toml"', "sweep.scenario"),
     ('[sweep]\nscenario = "{base}"\n[grid]\n"vehicle.m_bb" = [1.0]', "grid.vehicle.m_bb[0]"),
+    ('[sweep]\nscenario = "{base}"\n[grid]\n"controller.fd_scale" = [1.0, 0.0]', "grid.controller.fd_scale[1]"),
+    ('[sweep]\nscenario = "{base}"\ncontrollers = ["npc"]\n[grid]\n'
+     '"controller.k_gen" = {{values = [0.2], skip = ["linear"]}}', "grid.controller.k_gen.skip"),
+    ('[sweep]\nscenario = "{base}"\n[scenarios.bump]\nscenario = "{bump}"\nseed = [1]', "scenarios.bump.seed"),
+    ('[sweep]\nscenario = "{base}"\n[scenarios.bump]\nseeds = [1]', "scenarios.bump.scenario"),
+    ('[sweep]\nscenario = "{base}"\n[scenarios.bump]\nscenario = "{bump}"\nskip = ["road.v0"]',
+     "scenarios.bump.skip"),
+    ('[sweep]\nscenario = "{base}"\n[set]\n"road.v0" = 20.0\n[scenarios.bump]\nscenario = "{bump}"\n'
+     '[scenarios.bump.set]\n"road.v0" = 10.0', "scenarios.bump.set.road.v0"),
+    ('[sweep]\nscenario = "{base}"\n[grid]\n"scenario.t_metrics_from" = [1.0, 3.0]\n[scenarios.bump]\n'
+     'scenario = "{bump}"', "grid.scenario.t_metrics_from[1] (scenarios.bump)"),   # the bump lasts 2 s
 ])
 def test_bad_sweep_file_exits_2_with_one_line(tmp_path, fmu_dir, capsys, table, key):
-    sweep = _write(tmp_path / "bad.toml", table.format(base=BASE))
+    sweep = _write(tmp_path / "bad.toml", table.format(base=BASE, bump=BUMP))
     assert cli(["sweep", str(sweep), "--fmus", str(fmu_dir), "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("hers-cosim: ")
@@ -171,6 +183,41 @@ def test_example_sweeps_load_and_expand(fmu_dir):
     gq = {r["params"]["road.class"]: r["overrides"]["road"]["Gq"] for r in sw.runs()}
     assert gq == {c: ROAD_CLASSES[c] for c in "ABCD"} and gq["C"] == 256e-6
     assert sw.runs() == sw.runs()                        # stable ids and order
+
+
+def test_design_sweep_crosses_two_scenarios_and_skips_what_a_run_does_not_take(fmu_dir):
+    sw = load_sweep(ROOT / "cosim" / "sweeps" / "hesa_design.toml", fmu_dir=fmu_dir)
+    runs = sw.runs()
+    assert len(runs) == 2604 and len({r["run_id"] for r in runs}) == 2604
+    by = {}
+    for r in runs:
+        by.setdefault((r["case"], r["controller"]), []).append(r)
+    # 7 fd_scale x 4 gains x 2 classes x 3 seeds per law; the open circuit ignores the gain, linear both
+    assert len(by[("random_C_20", "npc")]) == 7 * 4 * 2 * 3
+    assert len(by[("random_C_20", "passive")]) == 7 * 2 * 3
+    assert len(by[("random_C_20", "linear")]) == 2 * 3
+    assert len(by[("random_C_20", "fixed_current")]) == 7 * 4 * 6 * 2 * 3
+    # the bump: one run per design point and law, on its own file, without the road class or the 10 s
+    bump = by[("bump", "npc")]
+    assert len(bump) == 7 * 4 and {r["seed"] for r in bump} == {1}
+    assert all(r["params"]["road.class"] is None and "Gq" not in r["overrides"].get("road", {}) for r in bump)
+    assert all(r["scenario"].endswith("bump.toml") and "scenario" not in r["overrides"] for r in bump)
+    assert all(r["params"]["controller.k_gen"] is None and "k_gen" not in r["overrides"].get("controller", {})
+               for r in by[("bump", "passive")])
+    assert len(by[("bump", "linear")]) == 1 and "controller" not in by[("bump", "linear")][0]["overrides"]
+    # a sweep without [scenarios] keeps the run ids it always had: the base case adds nothing to the hash
+    small = load_sweep(ROOT / "cosim" / "sweeps" / "speed_class.toml", fmu_dir=fmu_dir)
+    assert [c.name for c in small.cases] == ["random_C_20"]
+
+
+def test_set_values_are_checked_like_the_files(fmu_dir):
+    path = ROOT / "cosim" / "sweeps" / "benchmark_quick.toml"
+    sw = load_sweep(path, fmu_dir=fmu_dir, set_values={"controller.fd_scale": 0.1})
+    assert all(r["overrides"]["controller"] == {"fd_scale": 0.1} for r in sw.runs())
+    with pytest.raises(ValueError, match=r"benchmark_quick.toml: set\..*controller.fd_scale: must be in .* 20.0"):
+        load_sweep(path, fmu_dir=fmu_dir, set_values={"controller.fd_scale": 20.0})
+    with pytest.raises(ValueError, match=r"set.scenario.stop_time: is set by the file already"):
+        load_sweep(path, fmu_dir=fmu_dir, set_values={"scenario.stop_time": 1.0})
 
 
 def test_csv_table_round_trips_bit_for_bit(tmp_path):

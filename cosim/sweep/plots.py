@@ -26,8 +26,9 @@ def plot_sweep(sweep, rows, path, metrics=None):
     ok = [r for r in rows if r.get("status") == "ok"]
     varied = [k for k in sweep.params if len({repr(r.get(k)) for r in rows}) > 1]
     x = sweep.plot.get("x") or (varied[0] if varied else "seed")
-    facet = sweep.plot.get("facet") or next((k for k in varied if k != x and k in sweep.grid
-                                              and len(sweep.grid[k]) <= 6), None)
+    several = len(sweep.cases) > 1  # one panel column per scenario, unless [plot] says otherwise
+    facet = sweep.plot.get("facet") or ("case" if several else None) or next(
+        (k for k in varied if k != x and k in sweep.grid and len(sweep.grid[k]) <= 6), None)
     metrics = list(metrics or sweep.plot.get("metrics") or [m for m in METRICS if any(m in r for r in ok)])
     metrics = [m for m in metrics if any(_is_num(r.get(m)) for r in ok)]
     if not metrics:

@@ -86,7 +86,8 @@ def run_task(task):
     process pool and on Dask workers; each process keeps one FmuCache.
     """
     from ..run import run_variant
-    row = {"run_id": task["run_id"], "controller": task["controller"], "seed": task["seed"]}
+    row = {"run_id": task["run_id"], "case": task.get("case", ""), "controller": task["controller"],
+           "seed": task["seed"]}
     row.update(task["params"])
     t0 = _time.perf_counter()
     try:
@@ -190,7 +191,8 @@ def _ignore_sigint():
 
 
 def _failed(task, e):
-    row = {"run_id": task["run_id"], "controller": task["controller"], "seed": task["seed"]}
+    row = {"run_id": task["run_id"], "case": task.get("case", ""), "controller": task["controller"],
+           "seed": task["seed"]}
     row.update(task["params"])
     row.update(status="failed", error=f"worker lost: {_one_line(e)}", wall_s=float("nan"),
                scenario=task["scenario"], fmu_dir=task["fmu_dir"] or "",
@@ -245,10 +247,13 @@ def run_sweep(sweep, out_dir="results", workers=None, dask=False, scheduler=None
     stale = sum(1 for r in rows.values() if r.get("status") == "ok" and r.get("system_sha") != sweep.system_sha)
     if limit is not None:
         pending = pending[:limit]
-    n_points = len(sweep.points())
+    n_points, n_cases = len(sweep.points()), len(sweep.cases)
     log(f"sweep {sweep.name}: {len(tasks)} runs ({n_points} point{'s' * (n_points != 1)} x "
-        f"{len(sweep.controllers)} controller{'s' * (len(sweep.controllers) != 1)} x "
-        f"{len(sweep.seeds)} seed{'s' * (len(sweep.seeds) != 1)}); {skipped} already done, "
+        + (f"{n_cases} scenarios x " if n_cases > 1 else "")
+        + f"{len(sweep.controllers)} controller{'s' * (len(sweep.controllers) != 1)} x "
+        f"{len(sweep.seeds)} seed{'s' * (len(sweep.seeds) != 1)}"
+        + (", runs that do not take a parameter run once" if n_cases > 1 or sweep.skip else "")
+        + f"); {skipped} already done, "
         f"{len(pending)} to run" + (f"; {len(dropped)} rows no longer in the sweep dropped" if dropped else ""))
     if stale:
         log(f"warning: {stale} of the rows done were run with another system file (system_sha differs: "

@@ -11,7 +11,7 @@ from hers_fmu.constants import ISO_8608_GQ
 
 from ..scenario import ScenarioError
 
-__all__ = ["Sweep", "SweepError", "ROAD_CLASSES", "overrides_of"]
+__all__ = ["Sweep", "Case", "SweepError", "ROAD_CLASSES", "overrides_of"]
 
 #: ISO 8608 road class letter -> G_q(n0) [m^3] (defined once, in hers_fmu.constants).
 ROAD_CLASSES = ISO_8608_GQ
@@ -19,6 +19,23 @@ ROAD_CLASSES = ISO_8608_GQ
 
 class SweepError(ScenarioError):
     """A sweep file is invalid; the message names the file and the key."""
+
+
+@dataclass
+class Case:
+    """One scenario of a sweep: the base scenario, or a ``[scenarios.NAME]`` table.
+
+    Every point of the grid runs on every case.  A case leaves out the
+    [set] / [grid] / [random] keys in `skip` (the scenario's own values stand),
+    adds its own fixed values `fixed`, and runs its own `seeds`.
+    """
+
+    name: str
+    scenario: Path
+    seeds: list
+    fixed: dict = field(default_factory=dict)
+    skip: frozenset = frozenset()
+    scenario_sha: str = ""
 
 
 @dataclass
@@ -41,6 +58,18 @@ class Sweep:
     scenario_sha: str = ""
     system_sha: str = ""
     params: list = field(default_factory=list)
+    #: varied key -> controllers whose runs do not take it (a grid / random entry's ``skip``)
+    skip: dict = field(default_factory=dict)
+    #: the scenarios after the base one ([scenarios.NAME] tables), in file order
+    extra_cases: list = field(default_factory=list)
+    case_name: str = ""
+
+    @property
+    def cases(self):
+        """The base scenario as a Case, then the [scenarios.NAME] ones."""
+        base = Case(self.case_name or self.scenario.stem, self.scenario, self.seeds, {}, frozenset(),
+                    self.scenario_sha)
+        return [base] + list(self.extra_cases)
 
     def points(self):
         """The parameter points: dicts key -> value, grid product crossed with the random samples."""
@@ -53,32 +82,46 @@ class Sweep:
         return [dict(g, **d) for d in draws for g in grid]
 
     def runs(self):
-        """Every run (a task dict for `runner.run_task`), in table order, duplicates removed."""
+        """Every run (a task dict for `runner.run_task`), in table order, duplicates removed.
+
+        The order is: points, then cases (scenarios), then controllers, then seeds.
+        """
         tasks, seen = [], set()
+        cases = self.cases
         for point in self.points():
-            for ctl in self.controllers:
-                for seed in self.seeds:
-                    task = self._task(point, ctl, seed)
-                    if task["run_id"] not in seen:
-                        seen.add(task["run_id"])
-                        tasks.append(task)
+            for case in cases:
+                for ctl in self.controllers:
+                    for seed in case.seeds:
+                        task = self._task(point, ctl, seed, case)
+                        if task["run_id"] not in seen:
+                            seen.add(task["run_id"])
+                            tasks.append(task)
         return tasks
 
-    def _task(self, point, ctl, seed):
-        params = {k: (v if _applies(k, ctl) else None) for k, v in point.items()}
-        assign = dict(self.fixed)
+    def applies(self, key, controller, case=None):
+        """True if the varied `key` is set on the runs of `controller` (in `case`)."""
+        if case is not None and key in case.skip:
+            return False
+        return _applies(key, controller) and controller not in self.skip.get(key, ())
+
+    def _task(self, point, ctl, seed, case=None):
+        case = case or self.cases[0]
+        params = {k: (v if self.applies(k, ctl, case) else None) for k, v in point.items()}
+        assign = {k: v for k, v in self.fixed.items() if k not in case.skip}
+        assign.update(case.fixed)
         assign.update({k: v for k, v in params.items() if v is not None})
         assign["road.seed"] = seed
         overrides = overrides_of(assign)
-        run_id = hashlib.sha1(json.dumps({"scenario": self.scenario_sha, "controller": ctl,
+        run_id = hashlib.sha1(json.dumps({"scenario": case.scenario_sha, "controller": ctl,
                                           "overrides": overrides}, sort_keys=True).encode()).hexdigest()[:12]
         cols = {}
         for k in self.params:
             cols[k] = params.get(k)
             if k == "road.class":
                 cols["road.Gq"] = ROAD_CLASSES[params[k]] if params.get(k) is not None else None
-        return {"run_id": run_id, "controller": ctl, "seed": seed, "params": cols, "scenario": str(self.scenario),
-                "fmu_dir": self.fmu_dir, "overrides": overrides, "system_sha": self.system_sha}
+        return {"run_id": run_id, "case": case.name, "controller": ctl, "seed": seed, "params": cols,
+                "scenario": str(case.scenario), "fmu_dir": self.fmu_dir, "overrides": overrides,
+                "system_sha": self.system_sha}
 
 
 def _applies(key, controller):

@@ -6,7 +6,7 @@ from pathlib import Path
 __all__ = ["META", "table_path", "write_table", "read_table", "parts_path", "read_parts"]
 
 #: Table columns that are not parameters or metrics.
-META = ("run_id", "controller", "seed", "status", "error", "wall_s", "scenario", "fmu_dir", "overrides",
+META = ("run_id", "case", "controller", "seed", "status", "error", "wall_s", "scenario", "fmu_dir", "overrides",
         "system_sha")
 
 
@@ -28,7 +28,7 @@ def _columns(rows):
     cols = []
     for r in rows:
         cols += [k for k in r if k not in cols]
-    head = [c for c in ("run_id", "controller", "seed") if c in cols]
+    head = [c for c in ("run_id", "case", "controller", "seed") if c in cols]
     tail = [c for c in ("scenario", "fmu_dir", "overrides", "system_sha") if c in cols]
     status = [c for c in ("status", "error") if c in cols]
     rest = [c for c in cols if c not in head + tail + status + ["wall_s"]]

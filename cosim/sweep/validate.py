@@ -9,7 +9,7 @@ import math
 from pathlib import Path
 
 from ..scenario import SECTIONS, ScenarioError, load_scenario, read_toml
-from .spec import ROAD_CLASSES, Sweep, SweepError, overrides_of
+from .spec import ROAD_CLASSES, Case, Sweep, SweepError, overrides_of
 
 __all__ = ["load_sweep"]
 
@@ -17,7 +17,9 @@ __all__ = ["load_sweep"]
 SWEEP_KEYS = {"name": str, "description": str, "scenario": str, "controllers": list, "realisations": int,
               "first_seed": int, "seeds": list, "samples": int, "sampling_seed": int}
 #: Top-level tables of a sweep file.
-TABLES = {"sweep", "set", "grid", "random", "plot"}
+TABLES = {"sweep", "set", "grid", "random", "plot", "scenarios"}
+#: [scenarios.NAME] key -> type.
+CASE_KEYS = {"scenario": str, "seeds": list, "realisations": int, "first_seed": int, "skip": list, "set": dict}
 #: scenario.* keys a sweep may set or vary.
 SCENARIO_PARAMS = {"stop_time", "step", "algorithm", "t_metrics_from"}
 #: [random] distribution -> its required keys.
@@ -32,8 +34,11 @@ def _err(path, key, msg):
     return SweepError(f"{path}: {key}: {msg}")
 
 
-def load_sweep(path, fmu_dir=None):
+def load_sweep(path, fmu_dir=None, set_values=None):
     """Read and check a sweep file (format: the `cosim.sweep` package docstring).
+
+    `set_values` ({"controller.fd_scale": 0.1, ...}) adds fixed values to the file's [set] table, checked
+    like them (a key the file sets already is refused).
 
     Raises
     ------
@@ -45,12 +50,20 @@ def load_sweep(path, fmu_dir=None):
     path = Path(path)
     raw = read_toml(path, "sweep", SweepError)
     _check_tables(path, raw)
+    if set_values:
+        given = _flatten(raw.setdefault("set", {}))
+        for key, value in set_values.items():
+            if key in given:
+                raise _err(path, f"set.{key}", "is set by the file already")
+            raw["set"][key] = value
     sw = _check_sweep_table(path, raw.get("sweep", {}))
     base, sc = _base_scenario(path, sw, fmu_dir)
     controllers = _check_controllers(path, sw, sc, base)
     seeds = _check_seeds(path, sw, sc, base, fmu_dir)
     ctx = _Context(path, base, fmu_dir, controllers, sc)
     fixed, grid, rand = _varied_keys(ctx, raw)
+    skip = _pop_skips(ctx, grid, rand)
+    cases = _check_cases(ctx, raw.get("scenarios", {}), sc, fixed, grid, rand, seeds)
     for key, value in list(fixed.items()):  # each in the context of all the others
         fixed[key] = ctx.value(f"set.{key}", key, value, fixed)
     for key, spec in grid.items():
@@ -58,8 +71,10 @@ def load_sweep(path, fmu_dir=None):
     _check_samples(path, sw, rand)
     for key, spec in rand.items():
         rand[key] = _check_random_entry(ctx, key, spec, fixed)
+    for case, cctx in cases:  # the shared values, again on each further scenario that takes them
+        _check_case_values(cctx, case, fixed, grid, rand)
     params = list(grid) + [k for k in rand if k not in grid]
-    plot = _check_plot_table(path, raw.get("plot", {}), params)
+    plot = _check_plot_table(path, raw.get("plot", {}), params + ["case"] * bool(cases))
     name = sw.get("name", path.stem)
     if not name or any(c in name for c in "/\\") or name.startswith("."):
         raise _err(path, "sweep.name", f"must be a plain file name but was {name!r}")
@@ -68,7 +83,8 @@ def load_sweep(path, fmu_dir=None):
                  samples=sw.get("samples") or 0, sampling_seed=sw.get("sampling_seed", 0), plot=plot,
                  fmu_dir=str(Path(fmu_dir).resolve()) if fmu_dir is not None else None,
                  scenario_sha=hashlib.sha1(base.read_bytes()).hexdigest(),
-                 system_sha=hashlib.sha1(Path(sc.system).read_bytes()).hexdigest()[:12], params=params)
+                 system_sha=hashlib.sha1(Path(sc.system).read_bytes()).hexdigest()[:12], params=params,
+                 skip=skip, extra_cases=[c for c, _ in cases], case_name=sc.name)
 
 
 class _Context:
@@ -154,26 +170,26 @@ def _check_controllers(path, sw, sc, base):
     return controllers
 
 
-def _check_seeds(path, sw, sc, base, fmu_dir):
+def _check_seeds(path, sw, sc, base, fmu_dir, table="sweep"):
     if "seeds" in sw:
         if "realisations" in sw or "first_seed" in sw:
-            raise _err(path, "sweep.seeds", "give either seeds or realisations / first_seed, not both")
+            raise _err(path, f"{table}.seeds", "give either seeds or realisations / first_seed, not both")
         seeds = sw["seeds"]
         if not seeds or not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds):
-            raise _err(path, "sweep.seeds", f"must be a non-empty list of integers but was {seeds!r}")
+            raise _err(path, f"{table}.seeds", f"must be a non-empty list of integers but was {seeds!r}")
         if len(set(seeds)) != len(seeds):
-            raise _err(path, "sweep.seeds", f"lists a seed twice: {seeds!r}")
+            raise _err(path, f"{table}.seeds", f"lists a seed twice: {seeds!r}")
     else:
         n = sw.get("realisations", 1)
         if n < 1:
-            raise _err(path, "sweep.realisations", f"must be >= 1 but was {n!r}")
+            raise _err(path, f"{table}.realisations", f"must be >= 1 but was {n!r}")
         first = sw.get("first_seed", int(sc.raw.get("road", {}).get("seed", 1)))
         seeds = list(range(first, first + n))
     for s in (seeds[0], seeds[-1]) if "seeds" not in sw else seeds:
         try:
             load_scenario(base, fmu_dir=fmu_dir, overrides={"road": {"seed": s}})
         except ScenarioError as e:
-            raise _err(path, "sweep.seeds" if "seeds" in sw else "sweep.first_seed",
+            raise _err(path, f"{table}.seeds" if "seeds" in sw else f"{table}.first_seed",
                        f"seed {s!r} is rejected by the scenario: {e}") from None
     return seeds
 
@@ -204,15 +220,113 @@ def _varied_keys(ctx, raw):
             if key in seen:
                 raise _err(path, where, f"is also given in [{seen[key]}]")
             seen[key] = table
-            parts = key.split(".")
-            if parts[0] == "controller":
-                own = [c for c in ctx.controllers if parts[1] in ctx.sc.raw.get("controllers", {}).get(c, {})]
-                if own:
-                    raise _err(path, where, f"[controllers.{own[0]}] of {ctx.base.name} sets {parts[1]} "
-                                            f"itself and wins; vary controllers.{own[0]}.{parts[1]}")
+            _check_not_own(ctx, where, key)
     if "road.class" in seen and "road.Gq" in seen:
         raise _err(path, f"{seen['road.Gq']}.road.Gq", "road.class sets road.Gq; give one of them")
     return fixed, grid, rand
+
+
+def _check_not_own(ctx, where, key):
+    """A controller.KEY value loses to a swept variant's own [controllers.NAME] KEY: refuse it."""
+    parts = key.split(".")
+    if parts[0] == "controller":
+        own = [c for c in ctx.controllers if parts[1] in ctx.sc.raw.get("controllers", {}).get(c, {})]
+        if own:
+            raise _err(ctx.path, where, f"[controllers.{own[0]}] of {ctx.base.name} sets {parts[1]} "
+                                        f"itself and wins; vary controllers.{own[0]}.{parts[1]}")
+
+
+def _pop_skips(ctx, grid, rand):
+    """{key: frozenset(controllers)} of the grid / random entries' ``skip`` lists (removed from the entries)."""
+    skip = {}
+    for table, items in (("grid", grid), ("random", rand)):
+        for key, spec in items.items():
+            if not isinstance(spec, dict) or "skip" not in spec:
+                continue
+            spec = dict(spec)
+            names = spec.pop("skip")
+            where = f"{table}.{key}.skip"
+            if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
+                raise _err(ctx.path, where, f"must be a non-empty list of controller names but was {names!r}")
+            for n in names:
+                if n not in ctx.controllers:
+                    raise _err(ctx.path, where, f"{n!r} is not a swept controller; swept: {', '.join(ctx.controllers)}")
+            if key.split(".")[0] == "controllers":
+                raise _err(ctx.path, where, "a controllers.NAME.* parameter applies to NAME only already")
+            if table == "grid" and set(spec) == {"values"}:
+                spec = spec["values"]
+            items[key] = spec
+            skip[key] = frozenset(names)
+    return skip
+
+
+def _check_cases(ctx, table, base_sc, fixed, grid, rand, seeds):
+    """The [scenarios.NAME] tables: [(Case, its _Context)], each scenario loaded and checked."""
+    path = ctx.path
+    out = []
+    varied = list(fixed) + list(grid) + list(rand)
+    for name, spec in table.items():
+        where = f"scenarios.{name}"
+        if not isinstance(spec, dict):
+            raise _err(path, where, f"must be a table but was {spec!r}")
+        if name == base_sc.name:
+            raise _err(path, where, f"{name!r} is the name of the base scenario; give this one another name")
+        for key, value in spec.items():
+            if key not in CASE_KEYS:
+                raise _err(path, f"{where}.{key}", f"unknown key; allowed: {', '.join(sorted(CASE_KEYS))}")
+            want = CASE_KEYS[key]
+            if not isinstance(value, want) or isinstance(value, bool):
+                raise _err(path, f"{where}.{key}", f"must be a{'n' if want is int else ''} "
+                                                   f"{'table' if want is dict else want.__name__} but was {value!r}")
+        if "scenario" not in spec:
+            raise _err(path, f"{where}.scenario", "is required (a scenario file, relative to this file)")
+        file = (path.parent / spec["scenario"]).resolve()
+        if not file.exists():
+            raise FileNotFoundError(f"{path}: {where}.scenario: scenario file {file} does not exist")
+        try:
+            sc = load_scenario(file, fmu_dir=ctx.fmu_dir)
+        except ScenarioError as e:
+            raise _err(path, f"{where}.scenario", str(e)) from None
+        for c in ctx.controllers:
+            if c not in sc.controllers:
+                raise _err(path, where, f"swept controller {c!r} is not a [controllers.*] table of {file.name}")
+        skip = spec.get("skip", [])
+        for k in skip:
+            if k not in varied:
+                raise _err(path, f"{where}.skip", f"{k!r} is not a key of [set], [grid] or [random]")
+        cctx = _Context(path, file, ctx.fmu_dir, ctx.controllers, sc)
+        own = _flatten(spec.get("set", {}))
+        for key in own:
+            _check_key(path, f"{where}.set.{key}", key, ctx.controllers)
+            _check_not_own(cctx, f"{where}.set.{key}", key)
+            if key in varied and key not in skip:
+                raise _err(path, f"{where}.set.{key}", "is also set for every scenario; list it in skip")
+        seeds_spec = {k: spec[k] for k in ("seeds", "realisations", "first_seed") if k in spec}
+        own_seeds = _check_seeds(path, seeds_spec, sc, file, ctx.fmu_dir, table=where) if seeds_spec else seeds
+        case = Case(name, file, list(own_seeds), own, frozenset(skip), hashlib.sha1(file.read_bytes()).hexdigest())
+        out.append((case, cctx))
+    return out
+
+
+def _check_case_values(cctx, case, fixed, grid, rand):
+    """Check a further scenario's own values and the shared ones it takes, on that scenario."""
+    where = f"scenarios.{case.name}"
+    shared = {k: v for k, v in fixed.items() if k not in case.skip}
+    base_fixed = dict(shared, **case.fixed)
+    for key, value in case.fixed.items():
+        case.fixed[key] = cctx.value(f"{where}.set.{key}", key, value, base_fixed)
+    for key, value in shared.items():
+        cctx.value(f"set.{key} ({where})", key, value, base_fixed)
+    for key, values in grid.items():
+        if key not in case.skip:
+            for i, v in enumerate(values):
+                cctx.value(f"grid.{key}[{i}] ({where})", key, v, base_fixed)
+    for key, spec in rand.items():
+        if key in case.skip:
+            continue
+        vals = spec["values"] if spec["dist"] == "choice" else [spec["low"], spec["high"]]
+        for v in vals:
+            cctx.value(f"random.{key} ({where})", key, v, base_fixed)
 
 
 def _check_key(path, where, key, controllers):
