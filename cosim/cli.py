@@ -6,7 +6,8 @@
     hers-cosim compare SCENARIO [--out DIR]
     hers-cosim reproduce [--out DIR] [--quick]
     hers-cosim info FMU
-    hers-cosim benchmark [--quick]
+    hers-cosim benchmark [--quick] [--hesa PRESET]
+    hers-cosim design-study TABLE [--out DIR]
 
 Exit codes: 0 done; 1 a run failed mid-way (its partial CSV is written), a
 sweep has failed rows (each holds its error) or was interrupted, or a row
@@ -63,6 +64,11 @@ def _parser():
     b.add_argument("--out", default=None, help="report folder (default: docs/, or results/benchmark_quick)")
     b.add_argument("--fmus", default=None, help="folder holding HersSystem.ssp (default: fmus/)")
     b.add_argument("--workers", type=int, default=None, help="worker processes (default: cores)")
+    b.add_argument("--hesa", default="published", metavar="PRESET",
+                   help="HESA design: published (default) or soft (cosim.ranking.HESA_PRESETS, docs/benchmark.md)")
+    d = sub.add_parser("design-study", help="docs/design-study.md from a HESA design sweep table")
+    d.add_argument("table", help="result table of cosim/sweeps/hesa_design.toml (or its quick form)")
+    d.add_argument("--out", default=None, help="report folder (default: docs/)")
     i = sub.add_parser("info", help="describe an FMU")
     i.add_argument("fmu")
     return p
@@ -184,9 +190,18 @@ def _reproduce(args):
 
 
 def _benchmark(args):
-    from .ranking import benchmark
-    report = benchmark(out_dir=args.out, fmu_dir=args.fmus, quick=args.quick, workers=args.workers)
-    print(report.read_text().split("\n\n")[2])
+    from .ranking import SECTION_MARK, benchmark
+    report = benchmark(out_dir=args.out, fmu_dir=args.fmus, quick=args.quick, workers=args.workers, hesa=args.hesa)
+    text = report.read_text()
+    part = text.partition(SECTION_MARK)[2] if args.hesa != "published" else text.partition(SECTION_MARK)[0]
+    print(next(p for p in part.split("\n\n") if p.startswith("| rank")))
+    print(f"wrote {report}")
+    return 0
+
+
+def _design_study(args):
+    from .design_study import design_study
+    report = design_study(args.table, out_dir=args.out)
     print(f"wrote {report}")
     return 0
 
@@ -213,7 +228,7 @@ def _info(args):
 
 
 _COMMANDS = {"run": _run, "compare": _compare, "reproduce": _reproduce, "info": _info, "sweep": _sweep,
-             "benchmark": _benchmark}
+             "benchmark": _benchmark, "design-study": _design_study}
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,0 +1,122 @@
+"""Write docs/figures/design_reference.json: the ideal semi-active skyhook that docs/design-study.md draws as a reference.
+
+    python docs/design_reference.py            # ~1 min: classes B and C at 20 m/s x seeds 1-3 (10 s) and the bump
+
+A stopgap until HersController has an ideal semi-active damper mode: once a sweep can run that damper as a
+controller variant named ``ideal_skyhook``, `hers-cosim design-study` takes the reference from those rows of the
+table instead, and this file is no longer needed.
+
+The ideal semi-active skyhook is the project's skyhook law (Eq. 39-41 with the paper's c_sky = 2100 N s/m and
+alpha = 0.45, docs/controllers.md) on a damper whose coefficient can be set anywhere in [c_min, c_max] =
+[0, 1e5] N s/m at each 1 ms sample: no uncontrollable part F_d, no current limit, no low-speed blend.  It is the
+limit of the HESA skyhook as fd_scale -> 0 and the current reach G A I_max -> infinity.  At each sample t_k
+
+    c_k = clip(F_sky / vd, c_min, c_max)  where F_sky vd > 0,  else c_min,   F_sky = c_sky (z2dot - alpha z1dot)
+
+and c_k is held over the step, so F(t) = c_k vd(t) inside it (as a valve setting is held).  The plant is the
+QuarterCar FMU's own step, `hers_fmu.vehicle.step`, with that tangent (dF/dvd = c_k, F_0 = 0), the road of the Road
+FMU (`hers_fmu.road.Road`, the same realisations for the same seeds) held as a ramp over each step, and the metrics
+are `hers_fmu.metrics.summary`.  The same loop with the published HESA at I = 0 (its force-velocity table, as the
+co-simulation passes it) is written as ``check_passive``, so the report can show how closely this monolithic loop
+agrees with the co-simulated open circuit.
+"""
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from hers_fmu import metrics  # noqa: E402
+from hers_fmu.constants import ISO_8608_GQ  # noqa: E402
+from hers_fmu.hesa import DEFAULT_HESA, damper_force, table_breakpoints  # noqa: E402
+from hers_fmu.road import Road, RoadParams  # noqa: E402
+from hers_fmu.vehicle import DEFAULT_CAR, step, table_force  # noqa: E402
+
+OUT = ROOT / "docs" / "figures" / "design_reference.json"
+#: The conditions of cosim/sweeps/hesa_design.toml: speed [m/s], classes, seeds, run and metric start [s].
+V0, CLASSES, SEEDS, STOP, T_FROM, H = 20.0, ("B", "C"), (1, 2, 3), 10.0, 2.0, 1e-3
+BUMP_STOP = 2.0
+#: The ideal damper's range [N s/m] and the skyhook law's gains (Sec. 5.2).
+C_MIN, C_MAX, C_SKY, ALPHA = 0.0, 1.0e5, 2100.0, 0.45
+
+
+def ideal_skyhook(x):
+    """Damping coefficient of the ideal semi-active skyhook at state x = (z2, z2dot, z1, z1dot) [N s/m]."""
+    vd = x[1] - x[3]
+    f_sky = C_SKY * (x[1] - ALPHA * x[3])
+    if (f_sky > 0.0) == (vd > 0.0) and f_sky != 0.0 and vd != 0.0:
+        return min(max(f_sky / vd, C_MIN), C_MAX)
+    return C_MIN
+
+
+def closed_loop(road, t_end, coefficient=None, hesa_table=None):
+    """Run the quarter car with a held damping coefficient `coefficient(x)`, or the HESA table at I = 0.
+
+    Returns the columns of `hers_fmu.metrics.summary` (plus P_net) on t_k = k H; accelerations and forces
+    are the left limits at t_k with the inputs held over the step before, as QuarterCar reports them.
+    """
+    p = DEFAULT_CAR
+    n = int(round(t_end / H))
+    x = (0.0, 0.0, 0.0, 0.0)
+    cols = np.zeros((n + 1, 6))  # z2ddot, fd, F_tire, F, vd, P_net
+    for k in range(n):
+        t = k * H
+        q, q1 = road.value(t), road.value(t + H)
+        qdot = (q1 - q) / H
+        if hesa_table is not None:
+            x, a2, _ = step(x, 0.0, q, H, p, qdot=qdot, table=hesa_table)
+            vd = x[1] - x[3]
+            f = table_force(*hesa_table, vd)
+        else:
+            c = coefficient(x)
+            x, a2, _ = step(x, c * (x[1] - x[3]), q, H, p, dfdv=c, f0=0.0, qdot=qdot) if c > 0.0 else \
+                step(x, 0.0, q, H, p, qdot=qdot)
+            vd = x[1] - x[3]
+            f = c * vd
+        fd = x[0] - x[2]
+        cols[k + 1] = (a2, fd, p.k_t * (x[2] - q1), f, vd, (p.k_s * fd + f) * vd)
+    res = {"time": H * np.arange(n + 1)}
+    res.update(zip(("z2ddot", "fd", "F_tire", "F", "vd", "P_net"), cols.T))
+    return res
+
+
+def _metrics(res, t_from):
+    return metrics.summary(res, t_from=t_from)
+
+
+def main():
+    vs = table_breakpoints(DEFAULT_HESA)
+    table = (vs, [damper_force(v, 0.0, DEFAULT_HESA) for v in vs])
+    out = {"generated_by": "python docs/design_reference.py",
+           "conditions": {"v0_m_s": V0, "classes": list(CLASSES), "seeds": list(SEEDS), "stop_time_s": STOP,
+                          "t_metrics_from_s": T_FROM, "step_s": H, "bump_stop_time_s": BUMP_STOP},
+           "ideal_skyhook": {"definition": f"skyhook c_sky = {C_SKY} N s/m, alpha = {ALPHA} on an ideal "
+                                           f"semi-active damper, c in [{C_MIN}, {C_MAX:g}] N s/m held over "
+                                           f"each {H * 1e3:g} ms step"},
+           "check_passive": {"definition": "published HESA at I = 0 (fd_scale 1), the same monolithic loop"}}
+    for cls in CLASSES:
+        for key, kw in (("ideal_skyhook", {"coefficient": ideal_skyhook}), ("check_passive", {"hesa_table": table})):
+            per_seed = []
+            for seed in SEEDS:
+                road = Road(RoadParams(profile="random", Gq=ISO_8608_GQ[cls], v0=V0, seed=seed))
+                per_seed.append(_metrics(closed_loop(road, STOP, **kw), T_FROM))
+            out[key][cls] = {m: [r[m] for r in per_seed] for m in per_seed[0]}
+            print(f"{key} class {cls}: Wk RMS z2'' "
+                  f"{np.mean(out[key][cls]['wk_rms_z2ddot_m_s2']):.4f} m/s^2 (seeds {SEEDS})")
+    for key, kw in (("ideal_skyhook", {"coefficient": ideal_skyhook}), ("check_passive", {"hesa_table": table})):
+        road = Road(RoadParams(profile="bump", a=0.1, l=5.0, v0=V0))
+        out[key]["bump"] = _metrics(closed_loop(road, BUMP_STOP, **kw), 0.0)
+        print(f"{key} bump: peak z2'' {out[key]['bump']['peak_z2ddot_m_s2']:.3f} m/s^2")
+    wk = [v for cls in CLASSES for v in out["ideal_skyhook"][cls]["wk_rms_z2ddot_m_s2"]]
+    if not all(math.isfinite(v) for v in wk):
+        raise SystemExit(f"design_reference.py: non-finite Wk RMS of the ideal skyhook: {wk}")
+    OUT.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {OUT}")
+
+
+if __name__ == "__main__":
+    main()
