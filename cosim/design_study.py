@@ -38,12 +38,17 @@ HERE = Path(__file__).resolve().parent
 S_KEY, K_KEY, I_KEY, CLASS_KEY = "controller.fd_scale", "controller.k_gen", "controllers.fixed_current.I_passive", \
     "road.class"
 OPEN, FIXED, BEST_FIXED, LINEAR, IDEAL = "passive", "fixed_current", "best_fixed", "linear", "ideal_skyhook"
+#: The ideal damper with the project's skyhook law itself (alpha = 0.45): a second, monolithic reference.
+IDEAL_ALPHA = "ideal_skyhook_alpha"
+REFERENCES = (LINEAR, IDEAL, IDEAL_ALPHA)
 #: The laws compared against the open circuit, in report order (best_fixed is derived from fixed_current rows).
 LAWS = (BEST_FIXED, "npc", "skyhook", "groundhook", "hybrid", "sh_add", "lqr", "npc_harvest")
 BUMP = "bump"
 METRICS = ("wk_rms_z2ddot_m_s2", "rms_fd_m", "tyre_load_ratio_1", "mean_p_elec_W", "mean_p_mech_W", "mean_p_net_W")
 WK = "wk_rms_z2ddot_m_s2"
 PAY_OFF = 0.10
+#: Below this comfort gain over the open circuit no law is called the best at a design point (a tie).
+TIE = 0.01
 #: Colour limit of the comfort-gain maps [%] (the cells print the value itself).
 CLIP = 50.0
 REFERENCE_JSON = HERE.parent / "docs" / "figures" / "design_reference.json"
@@ -79,8 +84,9 @@ class Study:
             key = (r["controller"], r.get(S_KEY), r.get(K_KEY), r.get(I_KEY), road)
             self._cells.setdefault(key, {})[r["seed"]] = r
         if IDEAL not in self.laws_present and reference:
-            for road, per in reference.items():
-                self._cells[(IDEAL, None, None, None, road)] = per
+            for law, cells in reference.items():
+                for road, per in cells.items():
+                    self._cells[(law, None, None, None, road)] = per
         self.reference_from = "table" if IDEAL in self.laws_present else ("json" if reference else None)
         self.best_current = {(s, k): self._best_current(s, k) for s in self.s for k in self.k}
 
@@ -88,7 +94,7 @@ class Study:
     def _key(self, law, s, k, road, current=None):
         if law == OPEN:
             return (OPEN, s, None, None, road)
-        if law in (LINEAR, IDEAL):
+        if law in REFERENCES:
             return (law, None, None, None, road)
         if law == BEST_FIXED:
             i = self.best_current[(s, k)]
@@ -157,26 +163,31 @@ def _load_reference(path, cond, classes, seeds):
         return None, (f"{Path(path).name} was computed for other conditions ({', '.join(map(str, mismatch + missing))} "
                       f"differ from the table)")
     cells = {}
-    for cls in classes:
-        per = ref[IDEAL][cls]
-        cells[cls] = {seed: {m: per[m][rc["seeds"].index(seed)] for m in per} for seed in seeds}
-    cells[BUMP] = {1: ref[IDEAL][BUMP]}
+    for law in (IDEAL, IDEAL_ALPHA):
+        if law not in ref:
+            continue
+        cells[law] = {}
+        for cls in classes:
+            per = ref[law][cls]
+            cells[law][cls] = {seed: {m: per[m][rc["seeds"].index(seed)] for m in per} for seed in seeds}
+        cells[law][BUMP] = {1: ref[law][BUMP]}
     check = {cls: ref["check_passive"][cls] for cls in classes}
-    return (cells, ref[IDEAL]["definition"], check), ""
+    note = "; ".join(f"{_label(law)}: {ref[law]['definition']}" for law in (IDEAL, IDEAL_ALPHA) if law in ref)
+    return (cells, note, check), ""
 
 
 # ---- figures --------------------------------------------------------------------------------------
 
 _LAW_COLORS = {OPEN: "#7f7f7f", BEST_FIXED: "#8c564b", "npc": "#d62728", "skyhook": "#1f77b4",
                "groundhook": "#2ca02c", "hybrid": "#17becf", "sh_add": "#9467bd", "lqr": "#ff7f0e",
-               "npc_harvest": "#e377c2", LINEAR: "black", IDEAL: "black"}
+               "npc_harvest": "#e377c2"}
 _LAW_MARKERS = {OPEN: "o", BEST_FIXED: "s", "npc": "D", "skyhook": "^", "groundhook": "v", "hybrid": "<",
                 "sh_add": ">", "lqr": "P", "npc_harvest": "X"}
 
 
 def _label(law):
     return {OPEN: "open circuit", BEST_FIXED: "best fixed current", LINEAR: "linear 1500 N s/m",
-            IDEAL: "ideal semi-active skyhook"}.get(law, law)
+            IDEAL: "ideal semi-active skyhook", IDEAL_ALPHA: "ideal semi-active skyhook, alpha = 0.45"}.get(law, law)
 
 
 def _heat(ax, st, values, title, cmap, norm, fmt, fontsize=6.5, text=None, fmt_text=None):
@@ -274,8 +285,11 @@ def _fig_best(plt, st, path):
         for j, k in enumerate(st.k):
             for i, s in enumerate(st.s):
                 law, gain = best_law(st, s, k, road)
+                if gain < TIE:  # nothing beats the open circuit by more than the tie margin
+                    law = OPEN
                 idx[j, i] = cands.index(law)
-                ax.text(i, j, f"{law}\n{100 * gain:+.0f} %", ha="center", va="center", fontsize=5.5, color="white")
+                text = f"{_label(law)}\n{100 * gain:+.0f} %" if law != OPEN else f"none\n> {100 * TIE:.0f} %"
+                ax.text(i, j, text, ha="center", va="center", fontsize=5.5, color="white")
         ax.imshow(idx, origin="lower", aspect="auto", cmap=cmap, vmin=-0.5, vmax=len(cands) - 0.5)
         ax.set_xticks(range(len(st.s)), [f"{s:.2g}" for s in st.s], fontsize=7)
         ax.set_yticks(range(len(st.g)), [f"{g:.2g}" for g in st.g], fontsize=7)
@@ -284,7 +298,8 @@ def _fig_best(plt, st, path):
     axes[0, 0].set_ylabel("gain g", fontsize=7)
     handles = [plt.Rectangle((0, 0), 1, 1, color=_LAW_COLORS[law]) for law in cands]
     fig.legend(handles, [_label(law) for law in cands], loc="lower center", ncol=5, fontsize=7, frameon=False)
-    fig.suptitle("Best law at each design point (text: its comfort gain over the open circuit)", fontsize=10)
+    fig.suptitle(f"Best law at each design point (text: its gain over the open circuit; grey: no law gains more than "
+                 f"{100 * TIE:.0f} %)", fontsize=10)
     fig.tight_layout(rect=(0, 0.1, 1, 0.95))
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -322,7 +337,7 @@ def _fig_pareto(plt, st, path, refs):
         ax.plot(fx, fy, "-", color="black", lw=1.0, zorder=1, label="Pareto front")
         for n, i in enumerate(front, 1):
             ax.annotate(str(n), (pts[i][4], pts[i][3]), textcoords="offset points", xytext=(3, 3), fontsize=6.5)
-        for law, ls in ((LINEAR, "--"), (IDEAL, ":")):
+        for law, ls in ((LINEAR, "--"), (IDEAL, ":"), (IDEAL_ALPHA, (0, (1, 4)))):
             v = refs.get((law, cls))
             if v is not None and np.isfinite(v):
                 ax.axhline(v, color="black", ls=ls, lw=1.0, label=f"{_label(law)} ({v:.2f})")
@@ -406,13 +421,13 @@ def _text(st, refs, ref_note, check, tables, command, wall, sweep_desc):
     a("")
     a("## References")
     a("")
-    a("| reference | " + " | ".join(f"Wk RMS class {c} [m/s^2]" for c in st.classes) + " | bump |peak z2''| [m/s^2] |")
+    a("| reference | " + " | ".join(f"Wk RMS class {c} [m/s^2]" for c in st.classes) + " | bump abs(peak z2'') [m/s^2] |")
     a("|---|" + "---|" * (len(st.classes) + 1))
     pub_k = st.k[0]
     if st.s and st.s[0] == 1.0:
         a("| published HESA, open circuit (s_d = 1) | " + " | ".join(
             f"{st.value(OPEN, 1.0, pub_k, c)[0]:.3f}" for c in st.classes) + f" | {st.bump_peak(OPEN, 1.0, pub_k):.2f} |")
-    for law in (LINEAR, IDEAL):
+    for law in REFERENCES:
         vals = [refs.get((law, c)) for c in st.classes]
         peak = refs.get((law, BUMP))
         if any(v is not None for v in vals):
@@ -420,10 +435,12 @@ def _text(st, refs, ref_note, check, tables, command, wall, sweep_desc):
               + (f" | {peak:.2f} |" if peak is not None else " | n/a |"))
     a("")
     if st.reference_from == "json":
-        a(f"The ideal semi-active skyhook is {ref_note}: the limit of the HESA skyhook as s_d -> 0 and the current "
-          "reach -> infinity, computed by a monolithic loop on the QuarterCar's own step (docs/design_reference.py) "
-          "until HersController has an ideal semi-active damper mode; rows named `ideal_skyhook` in the table "
-          "replace it. " + (check or ""))
+        a(f"The two ideal semi-active skyhooks are references computed by a monolithic loop on the QuarterCar's own "
+          f"step (docs/design_reference.py): {ref_note}. The first is Karnopp's skyhook; the second is this "
+          "project's skyhook law (the paper's alpha = 0.45 blend) on the same ideal damper, i.e. the HESA skyhook "
+          "without F_d beyond c_min and without a current limit. c_min = 300 N s/m is about the open-circuit slope "
+          "of the softest design here (324 N s/m in compression at s_d = 0.02). Once HersController has an ideal "
+          "semi-active damper mode, rows named `ideal_skyhook` in the table replace them. " + (check or ""))
     elif st.reference_from is None:
         a(f"The ideal semi-active skyhook is not shown: {ref_note}.")
     a("")
@@ -432,6 +449,10 @@ def _text(st, refs, ref_note, check, tables, command, wall, sweep_desc):
     for para in tables["answers"]:
         a(para)
         a("")
+    a("## Each law at its best design")
+    a("")
+    a(tables["summary"])
+    a("")
     a("## Where each law first pays off")
     a("")
     a(tables["pay_off"])
@@ -478,7 +499,7 @@ def _argbest(items):
 def _pay_off_table(st, cls_main):
     lines = ["| law | " + " | ".join(f"class {c}: first s_d with >= 10 % (at g)" for c in st.classes)
              + f" | best gain, class {cls_main} (design) | there, against the best fixed current | "
-               f"P_elec there [W] | bump: best |peak| gain (design) |",
+               f"P_elec there [W] | bump: best gain in abs(peak z2'') (design) |",
              "|---|" + "---|" * (len(st.classes) + 4)]
     for law in LAWS:
         cells = []
@@ -682,9 +703,37 @@ def _harvest_cost(st):
     return cost
 
 
+def _summary_table(st, cls_main):
+    """Every metric of each law at its most comfortable design point on the main class."""
+    lines = [f"Each law at its most comfortable design point on class {cls_main} (the open circuit at its own best "
+             "s_d; the references need no design):", "",
+             "| law | design | " + " | ".join(f"Wk RMS {c} [m/s^2]" for c in st.classes)
+             + f" | RMS fd {cls_main} [mm] | tyre load ratio {cls_main} | P_elec {cls_main} [W] | "
+               f"P_mech {cls_main} [W] | bump abs(peak z2'') [m/s^2] |", "|---|---|" + "---|" * (len(st.classes) + 5)]
+    rows = []
+    for law in [OPEN] + list(LAWS):
+        ks = st.k if law != OPEN else st.k[:1]
+        _, s, k = min((st.value(law, s, k, cls_main)[0], s, k) for s in st.s for k in ks)
+        rows.append((law, s, None if law == OPEN else k))
+    rows += [(law, None, None) for law in REFERENCES]
+    for law, s, k in rows:
+        wk = [st.value(law, s, k, c)[0] for c in st.classes]
+        if not any(np.isfinite(wk)):
+            continue
+        m = {name: st.value(law, s, k, cls_main, name)[0] for name in METRICS}
+        peak = st.bump_peak(law, s, k)
+        lines.append(f"| {_label(law)} | {_design(st, s, k) if s is not None else '—'} | "
+                     + " | ".join(f"{v:.3f}" for v in wk)
+                     + f" | {1e3 * m['rms_fd_m']:.1f} | {m['tyre_load_ratio_1']:.3f} | "
+                     + (f"{m['mean_p_elec_W']:.1f}" if np.isfinite(m['mean_p_elec_W']) else "—")
+                     + f" | {m['mean_p_mech_W']:.1f} | " + (f"{peak:.2f}" if np.isfinite(peak) else "—") + " |")
+    return "\n".join(lines)
+
+
 def _tables(st, refs):
     cls_main = "C" if "C" in st.classes else st.classes[-1]
-    out = {"pay_off": _pay_off_table(st, cls_main), "harvest": _harvest_table(st)}
+    out = {"pay_off": _pay_off_table(st, cls_main), "harvest": _harvest_table(st),
+           "summary": _summary_table(st, cls_main)}
     answers = _npc_answer(st, cls_main)
     out["npc_vs_sky"], sky = _npc_vs_sky(st)
     answers.append(sky)
@@ -731,7 +780,7 @@ def design_study(table, out_dir=None, reference=REFERENCE_JSON, command=None):
     if not st.s or not st.k or not st.classes:
         raise ValueError(f"{table}: the design grid is empty")
     refs = {}
-    for law in (LINEAR, IDEAL):
+    for law in REFERENCES:
         for c in st.classes:
             v = st.value(law, None, None, c)[0]
             refs[(law, c)] = v if np.isfinite(v) else None
@@ -743,7 +792,7 @@ def design_study(table, out_dir=None, reference=REFERENCE_JSON, command=None):
         for c in st.classes:
             mono = np.mean([check[c][WK][st_seed - 1] for st_seed in st.seeds if st_seed - 1 < len(check[c][WK])])
             cosim = st.value(OPEN, 1.0, st.k[0], c)[0]
-            diffs.append(f"class {c} {100 * (mono / cosim - 1):+.2f} %")
+            diffs.append(f"class {c} {100 * (mono / cosim - 1):+.4f} %")
         check_text = ("The same monolithic loop with the published HESA at I = 0 gives the co-simulated open "
                       f"circuit's Wk RMS to {', '.join(diffs)}.")
     out = Path(out_dir) if out_dir else HERE.parent / "docs"

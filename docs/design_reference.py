@@ -6,19 +6,22 @@ A stopgap until HersController has an ideal semi-active damper mode: once a swee
 controller variant named ``ideal_skyhook``, `hers-cosim design-study` takes the reference from those rows of the
 table instead, and this file is no longer needed.
 
-The ideal semi-active skyhook is the project's skyhook law (Eq. 39-41 with the paper's c_sky = 2100 N s/m and
-alpha = 0.45, docs/controllers.md) on a damper whose coefficient can be set anywhere in [c_min, c_max] =
-[0, 1e5] N s/m at each 1 ms sample: no uncontrollable part F_d, no current limit, no low-speed blend.  It is the
-limit of the HESA skyhook as fd_scale -> 0 and the current reach G A I_max -> infinity.  At each sample t_k
+The ideal semi-active skyhook is Karnopp's skyhook, F_sky = c_sky z2dot with the paper's c_sky = 2100 N s/m
+(Sec. 5.2), on a damper whose coefficient can be set anywhere in [c_min, c_max] = [300, 1e5] N s/m at each 1 ms
+sample: no F_d beyond c_min, no current limit, no low-speed blend.  c_min = 300 N s/m is about the open-circuit
+slope of the softest design of the study (s_d = 0.02: 324 N s/m in compression, 229 N s/m in extension), c_max
+about the largest slope of its HESA (s_d = 1, g = 4, 5 A: 154 kN s/m).  At each sample t_k
 
     c_k = clip(F_sky / vd, c_min, c_max)  where F_sky vd > 0,  else c_min,   F_sky = c_sky (z2dot - alpha z1dot)
 
-and c_k is held over the step, so F(t) = c_k vd(t) inside it (as a valve setting is held).  The plant is the
-QuarterCar FMU's own step, `hers_fmu.vehicle.step`, with that tangent (dF/dvd = c_k, F_0 = 0), the road of the Road
-FMU (`hers_fmu.road.Road`, the same realisations for the same seeds) held as a ramp over each step, and the metrics
-are `hers_fmu.metrics.summary`.  The same loop with the published HESA at I = 0 (its force-velocity table, as the
-co-simulation passes it) is written as ``check_passive``, so the report can show how closely this monolithic loop
-agrees with the co-simulated open circuit.
+and c_k is held over the step, so F(t) = c_k vd(t) inside it (as a valve setting is held).  ``ideal_skyhook`` is
+alpha = 0; ``ideal_skyhook_alpha`` is the project's skyhook law itself (alpha = 0.45, the paper's blend of
+Eq. 40-41) on the same ideal damper, the limit of the HESA skyhook as s_d -> 0 and the current reach grows.
+The plant is the QuarterCar FMU's own step, `hers_fmu.vehicle.step`, with that tangent (dF/dvd = c_k, F_0 = 0),
+the road of the Road FMU (`hers_fmu.road.Road`, the same realisations for the same seeds) held as a ramp over each
+step, and the metrics are `hers_fmu.metrics.summary`.  The same loop with the published HESA at I = 0 (its
+force-velocity table, as the co-simulation passes it) is written as ``check_passive``, so the report can show how
+closely this monolithic loop agrees with the co-simulated open circuit.
 """
 import json
 import math
@@ -40,17 +43,21 @@ OUT = ROOT / "docs" / "figures" / "design_reference.json"
 #: The conditions of cosim/sweeps/hesa_design.toml: speed [m/s], classes, seeds, run and metric start [s].
 V0, CLASSES, SEEDS, STOP, T_FROM, H = 20.0, ("B", "C"), (1, 2, 3), 10.0, 2.0, 1e-3
 BUMP_STOP = 2.0
-#: The ideal damper's range [N s/m] and the skyhook law's gains (Sec. 5.2).
-C_MIN, C_MAX, C_SKY, ALPHA = 0.0, 1.0e5, 2100.0, 0.45
+#: The ideal damper's range [N s/m] and the skyhook coefficient (Sec. 5.2).
+C_MIN, C_MAX, C_SKY = 300.0, 1.0e5, 2100.0
+#: Reference name -> skyhook blend alpha of Eq. 40-41.
+VARIANTS = {"ideal_skyhook": 0.0, "ideal_skyhook_alpha": 0.45}
 
 
-def ideal_skyhook(x):
-    """Damping coefficient of the ideal semi-active skyhook at state x = (z2, z2dot, z1, z1dot) [N s/m]."""
-    vd = x[1] - x[3]
-    f_sky = C_SKY * (x[1] - ALPHA * x[3])
-    if (f_sky > 0.0) == (vd > 0.0) and f_sky != 0.0 and vd != 0.0:
-        return min(max(f_sky / vd, C_MIN), C_MAX)
-    return C_MIN
+def skyhook_coefficient(alpha):
+    """The ideal semi-active skyhook with blend `alpha`: state (z2, z2dot, z1, z1dot) -> held coefficient [N s/m]."""
+    def coefficient(x):
+        vd = x[1] - x[3]
+        f_sky = C_SKY * (x[1] - alpha * x[3])
+        if (f_sky > 0.0) == (vd > 0.0) and f_sky != 0.0 and vd != 0.0:
+            return min(max(f_sky / vd, C_MIN), C_MAX)
+        return C_MIN
+    return coefficient
 
 
 def closed_loop(road, t_end, coefficient=None, hesa_table=None):
@@ -94,12 +101,14 @@ def main():
     out = {"generated_by": "python docs/design_reference.py",
            "conditions": {"v0_m_s": V0, "classes": list(CLASSES), "seeds": list(SEEDS), "stop_time_s": STOP,
                           "t_metrics_from_s": T_FROM, "step_s": H, "bump_stop_time_s": BUMP_STOP},
-           "ideal_skyhook": {"definition": f"skyhook c_sky = {C_SKY} N s/m, alpha = {ALPHA} on an ideal "
-                                           f"semi-active damper, c in [{C_MIN}, {C_MAX:g}] N s/m held over "
-                                           f"each {H * 1e3:g} ms step"},
            "check_passive": {"definition": "published HESA at I = 0 (fd_scale 1), the same monolithic loop"}}
-    for cls in CLASSES:
-        for key, kw in (("ideal_skyhook", {"coefficient": ideal_skyhook}), ("check_passive", {"hesa_table": table})):
+    loops = {"check_passive": {"hesa_table": table}}
+    for name, alpha in VARIANTS.items():
+        out[name] = {"definition": f"skyhook c_sky = {C_SKY:g} N s/m, alpha = {alpha:g} on an ideal semi-active "
+                                   f"damper, c in [{C_MIN:g}, {C_MAX:g}] N s/m held over each {H * 1e3:g} ms step"}
+        loops[name] = {"coefficient": skyhook_coefficient(alpha)}
+    for key, kw in loops.items():
+        for cls in CLASSES:
             per_seed = []
             for seed in SEEDS:
                 road = Road(RoadParams(profile="random", Gq=ISO_8608_GQ[cls], v0=V0, seed=seed))
@@ -107,13 +116,12 @@ def main():
             out[key][cls] = {m: [r[m] for r in per_seed] for m in per_seed[0]}
             print(f"{key} class {cls}: Wk RMS z2'' "
                   f"{np.mean(out[key][cls]['wk_rms_z2ddot_m_s2']):.4f} m/s^2 (seeds {SEEDS})")
-    for key, kw in (("ideal_skyhook", {"coefficient": ideal_skyhook}), ("check_passive", {"hesa_table": table})):
         road = Road(RoadParams(profile="bump", a=0.1, l=5.0, v0=V0))
         out[key]["bump"] = _metrics(closed_loop(road, BUMP_STOP, **kw), 0.0)
         print(f"{key} bump: peak z2'' {out[key]['bump']['peak_z2ddot_m_s2']:.3f} m/s^2")
-    wk = [v for cls in CLASSES for v in out["ideal_skyhook"][cls]["wk_rms_z2ddot_m_s2"]]
+    wk = [v for name in VARIANTS for cls in CLASSES for v in out[name][cls]["wk_rms_z2ddot_m_s2"]]
     if not all(math.isfinite(v) for v in wk):
-        raise SystemExit(f"design_reference.py: non-finite Wk RMS of the ideal skyhook: {wk}")
+        raise SystemExit(f"design_reference.py: non-finite Wk RMS of an ideal skyhook: {wk}")
     OUT.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")
     print(f"wrote {OUT}")
 
