@@ -88,8 +88,13 @@ def _scatter_per_class(plt, rows, laws, xmetric, xlabel, title, path, symlog=Fal
             col, mk = style[k]
             ax.errorbar(mx, my, xerr=None if np.isnan(ex) else ex, yerr=None if np.isnan(ey) else ey, fmt=mk,
                         ms=5, color=col, mfc="none" if k == "linear" else col, capsize=2, lw=0.8, label=k)
-        if symlog:
-            ax.set_xscale("symlog", linthresh=0.1, linscale=0.5)
+        if symlog:  # linear only below half the smallest positive value of the panel
+            pos = [v[0] for v in x[cls].values() if v[0] > 0]
+            lt = max(1e-4, min(0.1, 0.5 * min(pos))) if pos else 0.1
+            ax.set_xscale("symlog", linthresh=lt, linscale=0.3)
+            top = max(pos) if pos else 1.0
+            ticks = [0.0] + [10.0 ** e for e in range(int(np.floor(np.log10(lt))) + 1, int(np.ceil(np.log10(top))) + 1)]
+            ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
         ax.set_title(f"ISO 8608 class {cls}", fontsize=9)
         ax.grid(alpha=0.3, which="both")
         ax.set_xlabel(xlabel, fontsize=8)
@@ -100,7 +105,8 @@ def _scatter_per_class(plt, rows, laws, xmetric, xlabel, title, path, symlog=Fal
     fig.legend(handles, labels, loc="lower center", ncol=7, fontsize=7, frameon=False)
     fig.suptitle(f"{title}\nmean over {', '.join(f'{v:g}' for v in speeds)} m/s and {len(seeds)} seed"
                  f"{'s' * (len(seeds) != 1)}; bars: ±1 standard error of the mean over the seeds"
-                 + (" (symlog x: linear below 0.1 W)" if symlog else ""), fontsize=9)
+                 + (" (symlog x: logarithmic above the smallest harvest, linear below it)" if symlog else ""),
+                 fontsize=9)
     fig.tight_layout(rect=(0, 0.09 if len(laws) > 7 else 0.06, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
