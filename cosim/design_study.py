@@ -123,6 +123,10 @@ class Study:
         rows = self.seeds_of(law, s, k, BUMP, current)
         return abs(next(iter(rows.values()))["peak_z2ddot_m_s2"]) if rows else float("nan")
 
+    def bump_gain(self, law, s, k, ref=OPEN):
+        """1 - abs(peak z2'')_law / abs(peak z2'')_ref on the bump (nan if not run)."""
+        return 1.0 - self.bump_peak(law, s, k) / self.bump_peak(ref, s, k)
+
     def _best_current(self, s, k):
         """The fixed current (0 = open circuit) with the lowest mean over the classes of Wk / Wk_open."""
         best, score = 0.0, 1.0
@@ -172,6 +176,7 @@ def _load_reference(path, cond, classes, seeds):
             cells[law][cls] = {seed: {m: per[m][rc["seeds"].index(seed)] for m in per} for seed in seeds}
         cells[law][BUMP] = {1: ref[law][BUMP]}
     check = {cls: ref["check_passive"][cls] for cls in classes}
+    check["coupling"] = ref.get("coupling_check", [])
     note = "; ".join(f"{_label(law)}: {ref[law]['definition']}" for law in (IDEAL, IDEAL_ALPHA) if law in ref)
     return (cells, note, check), ""
 
@@ -210,7 +215,8 @@ def _heat(ax, st, values, title, cmap, norm, fmt, fontsize=6.5, text=None, fmt_t
 
 def _grid_axes(plt, n, ncols):
     nrows = int(math.ceil(n / ncols))
-    fig, axes = plt.subplots(nrows, ncols, figsize=(3.1 * ncols + 0.8, 2.5 * nrows + 0.9), squeeze=False)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.1 * ncols + 1.4, 2.6 * nrows + 0.9), squeeze=False,
+                             layout="constrained")
     for ax in axes.flat[n:]:
         ax.set_visible(False)
     return fig, axes
@@ -326,7 +332,7 @@ def pareto_points(st, cls):
 
 
 def _fig_pareto(plt, st, path, refs):
-    fig, axes = plt.subplots(1, len(st.classes), figsize=(6.2 * len(st.classes), 5.0), squeeze=False)
+    fig, axes = plt.subplots(1, len(st.classes), figsize=(max(7.5, 6.2 * len(st.classes)), 5.6), squeeze=False)
     for ax, cls in zip(axes[0], st.classes):
         pts, front = pareto_points(st, cls)
         for law in [OPEN] + list(LAWS):
@@ -349,7 +355,7 @@ def _fig_pareto(plt, st, path, refs):
         ax.set_title(f"class {cls}, 20 m/s: every law at every design point (front numbered as in the table)",
                      fontsize=8)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=6.5, loc="upper left", ncol=2)
+        ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, frameon=False)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -488,6 +494,11 @@ def _text(st, refs, ref_note, check, tables, command, wall, sweep_desc):
     a("")
     a(tables["p_net"])
     a("")
+    if tables.get("coupling"):
+        a("## How far the numbers depend on the co-simulation")
+        a("")
+        a(tables["coupling"])
+        a("")
     return "\n".join(L)
 
 
@@ -499,7 +510,7 @@ def _argbest(items):
 def _pay_off_table(st, cls_main):
     lines = ["| law | " + " | ".join(f"class {c}: first s_d with >= 10 % (at g)" for c in st.classes)
              + f" | best gain, class {cls_main} (design) | there, against the best fixed current | "
-               f"P_elec there [W] | bump: best gain in abs(peak z2'') (design) |",
+               f"P_elec there [W] | bump: first s_d with >= 10 % lower abs(peak z2''); best |",
              "|---|" + "---|" * (len(st.classes) + 4)]
     for law in LAWS:
         cells = []
@@ -515,11 +526,12 @@ def _pay_off_table(st, cls_main):
         s, k, gbest = _best_point(st, law, cls_main)
         vs_fixed = st.gain(law, s, k, cls_main, ref=BEST_FIXED) if law != BEST_FIXED else (None, None)
         pe = st.value(law, s, k, cls_main, "mean_p_elec_W")[0]
-        bb = _argbest([(1 - st.bump_peak(law, s2, k2) / st.bump_peak(OPEN, s2, k2), s2, k2)
-                       for s2 in st.s for k2 in st.k])
+        bb = _argbest([(st.bump_gain(law, s2, k2), s2, k2) for s2 in st.s for k2 in st.k])
+        first = [(s2, k2) for s2 in st.s for k2 in st.k if st.bump_gain(law, s2, k2) >= PAY_OFF]
+        bump = (f"{first[0][0]:.3g}; best {_pct(bb[0])} ({_design(st, bb[1], bb[2])})" if first else
+                f"never; best {_pct(bb[0])}" if np.isfinite(bb[0]) else "n/a")
         lines.append(f"| {_label(law)} | " + " | ".join(cells)
-                     + f" | {_pct(gbest)} ({_design(st, s, k)}) | {_pct(*vs_fixed)} | {pe:.1f} | "
-                     + (f"{_pct(bb[0])} ({_design(st, bb[1], bb[2])})" if np.isfinite(bb[0]) else "n/a") + " |")
+                     + f" | {_pct(gbest)} ({_design(st, s, k)}) | {_pct(*vs_fixed)} | {pe:.1f} | {bump} |")
     return "\n".join(lines)
 
 
@@ -542,8 +554,11 @@ def _npc_answer(st, cls_main):
     parts = []
     for lv in (0.10, 0.30):
         if hits[lv]:
-            s, k, c = max(hits[lv], key=lambda t: t[0])
-            parts.append(f">= {100 * lv:.0f} % first at s_d = {s:.3g} (class {c}, g = {k / st.k0:.2g})")
+            s = max(t[0] for t in hits[lv])
+            where = sorted({(c, k) for s2, k, c in hits[lv] if s2 == s})
+            by_class = "; ".join(f"class {c} at g = {', '.join(f'{k / st.k0:.2g}' for c2, k in where if c2 == c)}"
+                                 for c in dict.fromkeys(c for c, _ in where))
+            parts.append(f">= {100 * lv:.0f} % first at s_d = {s:.3g} ({by_class})")
         else:
             parts.append(f"never >= {100 * lv:.0f} %")
     text = [f"**How soft must the passive part be for NPC to pay off?** Over the open circuit of the same design, "
@@ -690,16 +705,18 @@ def _p_net(st):
 
 
 def _harvest_cost(st):
+    """At NPC's most comfortable design of each class: what npc_harvest and the best fixed current trade."""
     cost = []
     for c in st.classes:
-        d = [(st.value("npc_harvest", s, k, c)[0] / st.value("npc", s, k, c)[0] - 1,
-              st.value("npc_harvest", s, k, c, "mean_p_elec_W")[0] - st.value("npc", s, k, c, "mean_p_elec_W")[0])
-             for s in st.s for k in st.k]
-        d = [x for x in d if np.isfinite(x[0]) and np.isfinite(x[1])]
-        if d:
-            cost.append(f"on class {c}, npc_harvest (w = 0.25) against NPC costs {100 * min(x[0] for x in d):+.0f} "
-                        f"to {100 * max(x[0] for x in d):+.0f} % in Wk RMS for {min(x[1] for x in d):+.1f} to "
-                        f"{max(x[1] for x in d):+.1f} W more harvest over the grid")
+        _, s, k = min((st.value("npc", s, k, c)[0], s, k) for s in st.s for k in st.k)
+        wk, pe = st.value("npc", s, k, c)[0], st.value("npc", s, k, c, "mean_p_elec_W")[0]
+        parts = []
+        for law in ("npc_harvest", "skyhook", BEST_FIXED):
+            w2, p2 = st.value(law, s, k, c)[0], st.value(law, s, k, c, "mean_p_elec_W")[0]
+            if np.isfinite(w2) and np.isfinite(p2):
+                parts.append(f"{_label(law)} {p2 - pe:+.1f} W for {100 * (w2 / wk - 1):+.0f} % Wk RMS")
+        cost.append(f"on class {c}, at NPC's most comfortable design ({_design(st, s, k)}: {wk:.3f} m/s^2, "
+                    f"{pe:.1f} W), against NPC: " + ", ".join(parts))
     return cost
 
 
@@ -728,6 +745,26 @@ def _summary_table(st, cls_main):
                      + (f"{m['mean_p_elec_W']:.1f}" if np.isfinite(m['mean_p_elec_W']) else "—")
                      + f" | {m['mean_p_mech_W']:.1f} | " + (f"{peak:.2f}" if np.isfinite(peak) else "—") + " |")
     return "\n".join(lines)
+
+
+def _coupling_table(st, checks):
+    """Co-simulated Wk RMS against the monolithic loop of design_reference.json at a few design points."""
+    lines = []
+    for c in checks:
+        rows = st.seeds_of(c["law"], c["fd_scale"], c["k_gen"], c["class"])
+        if c["seed"] not in rows:
+            continue
+        co = rows[c["seed"]][WK]
+        lines.append(f"| {_label(c['law'])} | {_design(st, c['fd_scale'], c['k_gen'])} | {c['class']}, seed {c['seed']} | "
+                     f"{co:.3f} | {c['wk_rms_z2ddot_m_s2']:.3f} | {100 * (co / c['wk_rms_z2ddot_m_s2'] - 1):+.1f} % |")
+    if not lines:
+        return ""
+    return ("The co-simulation holds the current over each 1 ms step and feeds the laws the signals of the step "
+            "before (docs/interface.md). `hers_fmu.simulate` runs the same HESA, laws and 1 ms sampling as one "
+            "monolithic loop with 50 us internal steps (docs/design_reference.py). Where the two differ, a "
+            "number depends on the coupling rather than on the design:\n\n"
+            "| law | design | road | Wk RMS, co-simulation [m/s^2] | Wk RMS, monolithic [m/s^2] | difference |\n"
+            "|---|---|---|---|---|---|\n" + "\n".join(lines))
 
 
 def _tables(st, refs):
@@ -786,7 +823,7 @@ def design_study(table, out_dir=None, reference=REFERENCE_JSON, command=None):
             refs[(law, c)] = v if np.isfinite(v) else None
         p = st.bump_peak(law, None, None)
         refs[(law, BUMP)] = p if np.isfinite(p) else None
-    check_text = ""
+    check_text, coupling = "", (check or {}).get("coupling", [])
     if check and st.s[0] == 1.0:
         diffs = []
         for c in st.classes:
@@ -804,6 +841,7 @@ def design_study(table, out_dir=None, reference=REFERENCE_JSON, command=None):
     _fig_best(plt, st, fig / "design_best_law.png")
     _fig_pareto(plt, st, fig / "design_pareto.png", refs)
     tables = _tables(st, refs)
+    tables["coupling"] = _coupling_table(st, coupling)
     desc = _sweep_description(table)
     text = _text(st, refs, ref_note, check_text, tables, command or f"hers-cosim design-study {table}",
                  _time.perf_counter() - t0, desc)

@@ -1,6 +1,6 @@
 """Write docs/figures/design_reference.json: the ideal semi-active skyhook that docs/design-study.md draws as a reference.
 
-    python docs/design_reference.py            # ~1 min: classes B and C at 20 m/s x seeds 1-3 (10 s) and the bump
+    python docs/design_reference.py            # ~5 min: classes B and C at 20 m/s x seeds 1-3 (10 s), the bump, 5 checks
 
 A stopgap until HersController has an ideal semi-active damper mode: once a sweep can run that damper as a
 controller variant named ``ideal_skyhook``, `hers-cosim design-study` takes the reference from those rows of the
@@ -22,6 +22,10 @@ the road of the Road FMU (`hers_fmu.road.Road`, the same realisations for the sa
 step, and the metrics are `hers_fmu.metrics.summary`.  The same loop with the published HESA at I = 0 (its
 force-velocity table, as the co-simulation passes it) is written as ``check_passive``, so the report can show how
 closely this monolithic loop agrees with the co-simulated open circuit.
+
+``coupling_check`` runs a few design points of the study through `hers_fmu.simulate` (the monolithic HESA loop,
+the law sampled every 1 ms as in the co-simulation, internal RK4 steps of 50 us), so that the report can show
+where the co-simulated numbers depend on the coupling (the two-state laws at a high gain).
 """
 import json
 import math
@@ -35,7 +39,8 @@ sys.path.insert(0, str(ROOT))
 
 from hers_fmu import metrics  # noqa: E402
 from hers_fmu.constants import ISO_8608_GQ  # noqa: E402
-from hers_fmu.hesa import DEFAULT_HESA, damper_force, table_breakpoints  # noqa: E402
+from hers_fmu.hesa import DEFAULT_HESA, HesaParams, damper_force, table_breakpoints  # noqa: E402
+from hers_fmu.simulate import simulate  # noqa: E402
 from hers_fmu.road import Road, RoadParams  # noqa: E402
 from hers_fmu.vehicle import DEFAULT_CAR, step, table_force  # noqa: E402
 
@@ -47,6 +52,9 @@ BUMP_STOP = 2.0
 C_MIN, C_MAX, C_SKY = 300.0, 1.0e5, 2100.0
 #: Reference name -> skyhook blend alpha of Eq. 40-41.
 VARIANTS = {"ideal_skyhook": 0.0, "ideal_skyhook_alpha": 0.45}
+#: (law, fd_scale, k_gen) of the coupling check, class C, seed 1: grid points of cosim/sweeps/hesa_design.toml.
+COUPLING = [("npc", 0.02, 0.2014), ("skyhook", 0.02, 0.1007), ("sh_add", 0.02, 0.1007), ("sh_add", 0.02, 0.4028),
+            ("sh_add", 0.02, 0.8056)]
 
 
 def skyhook_coefficient(alpha):
@@ -119,6 +127,15 @@ def main():
         road = Road(RoadParams(profile="bump", a=0.1, l=5.0, v0=V0))
         out[key]["bump"] = _metrics(closed_loop(road, BUMP_STOP, **kw), 0.0)
         print(f"{key} bump: peak z2'' {out[key]['bump']['peak_z2ddot_m_s2']:.3f} m/s^2")
+    out["coupling_check"] = []
+    for law, fd_scale, k_gen in COUPLING:
+        road = Road(RoadParams(profile="random", Gq=ISO_8608_GQ["C"], v0=V0, seed=1))
+        res = simulate(road, STOP, H, law=law, hesa=HesaParams(fd_scale=fd_scale, k_gen=k_gen), mode="sampled",
+                       h_int=5e-5)
+        m = _metrics(res, T_FROM)
+        out["coupling_check"].append({"law": law, "fd_scale": fd_scale, "k_gen": k_gen, "class": "C", "seed": 1,
+                                      "wk_rms_z2ddot_m_s2": m["wk_rms_z2ddot_m_s2"]})
+        print(f"coupling check {law} fd_scale {fd_scale:g} k_gen {k_gen:g}: Wk RMS {m['wk_rms_z2ddot_m_s2']:.4f}")
     wk = [v for name in VARIANTS for cls in CLASSES for v in out[name][cls]["wk_rms_z2ddot_m_s2"]]
     if not all(math.isfinite(v) for v in wk):
         raise SystemExit(f"design_reference.py: non-finite Wk RMS of an ideal skyhook: {wk}")
