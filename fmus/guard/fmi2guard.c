@@ -44,6 +44,10 @@
  *    would end past stopTime (by more than 1e-9 relative, for hosts that sum the step sizes) returns
  *    fmi2Error; fmi2Reset forgets the stop time;
  *
+ * Built with -DGUARD_STATIC_INNER=<prefix> (the native FMUs, fmus/native/src/fmi2_native.c), the inner is
+ * not pythonfmu's library but FMI 2.0 functions named <prefix>fmi2... linked into the same binary: the same
+ * state machine, checks and messages in front of a C model, with no dlopen.
+ *
  * The inner library is never dlclose'd: pythonfmu's library owns a Python worker thread and Python
  * objects whose code lives in it; unloading it while the interpreter runs is unsafe, and a host that
  * reloads the guard (fmpy dlcloses the FMU library in freeInstance) simply gets the same handle back
@@ -95,10 +99,12 @@
  * to return the required status information"): there is never an asynchronous step in progress.
  * ---------------------------------------------------------------------------------------------------
  */
+#ifndef GUARD_STATIC_INNER
 #define _GNU_SOURCE /* dladdr */
 #include <dlfcn.h>
-#include <math.h>
 #include <pthread.h>
+#endif
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -170,6 +176,53 @@ typedef struct {
     fmi2GetStringStatusTYPE *GetStringStatus;
 } InnerApi;
 
+#ifdef GUARD_STATIC_INNER
+/* The inner FMI 2.0 functions are linked into this library under the prefix GUARD_STATIC_INNER (the native
+ * FMUs of fmus/native: the guard's state machine, checks and messages around a C model), so there is no
+ * dlopen, no libdl and no libpthread.  The messages that name pythonfmu say what the inner is instead. */
+#define GUARD_PASTE2(a, b) a##b
+#define GUARD_PASTE(a, b) GUARD_PASTE2(a, b)
+#define GUARD_INNER(f) GUARD_PASTE(GUARD_STATIC_INNER, fmi2##f)
+#define GUARD_DECLARE_INNER(f) extern fmi2##f##TYPE GUARD_INNER(f);
+GUARD_DECLARE_INNER(Instantiate) GUARD_DECLARE_INNER(FreeInstance) GUARD_DECLARE_INNER(SetupExperiment)
+GUARD_DECLARE_INNER(EnterInitializationMode) GUARD_DECLARE_INNER(ExitInitializationMode)
+GUARD_DECLARE_INNER(Terminate) GUARD_DECLARE_INNER(Reset) GUARD_DECLARE_INNER(GetReal)
+GUARD_DECLARE_INNER(GetInteger) GUARD_DECLARE_INNER(GetBoolean) GUARD_DECLARE_INNER(GetString)
+GUARD_DECLARE_INNER(SetReal) GUARD_DECLARE_INNER(SetInteger) GUARD_DECLARE_INNER(SetBoolean)
+GUARD_DECLARE_INNER(SetString) GUARD_DECLARE_INNER(GetFMUstate) GUARD_DECLARE_INNER(SetFMUstate)
+GUARD_DECLARE_INNER(FreeFMUstate) GUARD_DECLARE_INNER(SerializedFMUstateSize)
+GUARD_DECLARE_INNER(SerializeFMUstate) GUARD_DECLARE_INNER(DeSerializeFMUstate)
+GUARD_DECLARE_INNER(GetDirectionalDerivative) GUARD_DECLARE_INNER(SetRealInputDerivatives)
+GUARD_DECLARE_INNER(GetRealOutputDerivatives) GUARD_DECLARE_INNER(DoStep) GUARD_DECLARE_INNER(CancelStep)
+GUARD_DECLARE_INNER(GetStatus) GUARD_DECLARE_INNER(GetRealStatus) GUARD_DECLARE_INNER(GetIntegerStatus)
+GUARD_DECLARE_INNER(GetBooleanStatus) GUARD_DECLARE_INNER(GetStringStatus)
+static InnerApi g_api = {
+    GUARD_INNER(Instantiate), GUARD_INNER(FreeInstance), GUARD_INNER(SetupExperiment),
+    GUARD_INNER(EnterInitializationMode), GUARD_INNER(ExitInitializationMode), GUARD_INNER(Terminate),
+    GUARD_INNER(Reset), GUARD_INNER(GetReal), GUARD_INNER(GetInteger), GUARD_INNER(GetBoolean),
+    GUARD_INNER(GetString), GUARD_INNER(SetReal), GUARD_INNER(SetInteger), GUARD_INNER(SetBoolean),
+    GUARD_INNER(SetString), GUARD_INNER(GetFMUstate), GUARD_INNER(SetFMUstate), GUARD_INNER(FreeFMUstate),
+    GUARD_INNER(SerializedFMUstateSize), GUARD_INNER(SerializeFMUstate), GUARD_INNER(DeSerializeFMUstate),
+    GUARD_INNER(GetDirectionalDerivative), GUARD_INNER(SetRealInputDerivatives),
+    GUARD_INNER(GetRealOutputDerivatives), GUARD_INNER(DoStep), GUARD_INNER(CancelStep), GUARD_INNER(GetStatus),
+    GUARD_INNER(GetRealStatus), GUARD_INNER(GetIntegerStatus), GUARD_INNER(GetBooleanStatus),
+    GUARD_INNER(GetStringStatus)};
+#ifndef GUARD_INNER_WHAT
+#define GUARD_INNER_WHAT "the model"
+#endif
+#ifndef GUARD_SYNC_NOTE
+#define GUARD_SYNC_NOTE "the model steps synchronously"
+#endif
+
+static int load_inner(char *err, size_t errlen) {
+    (void)err;
+    (void)errlen;
+    return 1;
+}
+#else
+#define GUARD_INNER_WHAT "the pythonfmu library (" GUARD_INNER_LIB ")"
+#define GUARD_SYNC_NOTE "pythonfmu steps synchronously"
+
 static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
 static void *g_handle = NULL; /* never dlclose'd, see top of file */
 static InnerApi g_api;
@@ -238,6 +291,8 @@ done:
     pthread_mutex_unlock(&g_lock);
     return ok;
 }
+
+#endif
 
 /* ------------------------------------------------------------------ instance */
 enum {
@@ -627,8 +682,7 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
     g->inner = g_api.Instantiate(instanceName, fmuType, fmuGUID, fmuResourceLocation, &g->innercb,
                                  visible, fmi2True /* always: pythonfmu drops all messages otherwise */);
     if (g->inner == NULL) {
-        glog(g, fmi2Error, "fmi2Instantiate: the pythonfmu library (%s) failed to instantiate %s",
-             GUARD_INNER_LIB, instanceName);
+        glog(g, fmi2Error, "fmi2Instantiate: " GUARD_INNER_WHAT " failed to instantiate %s", instanceName);
         g->magic = 0;
         free(g->name);
         free(g);
@@ -1117,7 +1171,7 @@ FMI2_Export fmi2Status fmi2CancelStep(fmi2Component c) {
 }
 
 static fmi2Status status_unavailable(Guard *g, const char *fname, int kind) {
-    glog(g, fmi2Discard, "%s: status kind %d is not available (pythonfmu steps synchronously, no "
+    glog(g, fmi2Discard, "%s: status kind %d is not available (" GUARD_SYNC_NOTE ", no "
                          "asynchronous step is pending)", fname, kind);
     return fmi2Discard;
 }
