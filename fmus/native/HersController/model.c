@@ -1,0 +1,510 @@
+/*
+ * model.c of HersController: the HESA force model (Eq. 19-20) and the control laws, in C.
+ *
+ * A line-by-line counterpart of hers_fmu/hesa.py, hers_fmu/control.py and
+ * fmus/HersController/hers_controller_fmu.py: the same operations in the same order (so the same
+ * doubles) and the same exceptions with the same text.  Each function names the Python one it mirrors.
+ *
+ * Adding a control law: a function with the signature of `Law` and its entry in LAWS (indexed by the
+ * law's id, the generated controller_<name>).  Adding a damper model: a function with the signature of
+ * `Damper` and its entry in DAMPERS (indexed by the generated damper_<name>).  The build stops if the Python
+ * declarations have a law or a damper model that these tables lack.
+ */
+#include "hers_slave.h"
+
+#include <math.h>
+#include <string.h>
+
+#define PY_PI 3.141592653589793 /* math.pi */
+
+/* ------------------------------------------------------------------------------ Python checks */
+/* hers_fmu.errors: check_finite / check_positive / check_range (raise HersValueError) */
+static void unit_suffix(PyStr *m, const char *unit) {
+    if (unit[0]) {
+        ps_cat(m, " (");
+        ps_cat(m, unit);
+        ps_cat(m, ")");
+    }
+}
+
+static int check_finite(const char *name, double x, const char *unit, PyErr *e) {
+    PyStr m;
+    if (isfinite(x)) return 0;
+    m = py_raise(e, PY_HERS_VALUE_ERROR);
+    ps_cat(&m, name);
+    ps_cat(&m, " must be finite but was ");
+    ps_repr(&m, x);
+    unit_suffix(&m, unit);
+    return -1;
+}
+
+static int check_positive(const char *name, double x, const char *unit, PyErr *e) {
+    PyStr m;
+    if (check_finite(name, x, unit, e)) return -1;
+    if (x > 0.0) return 0;
+    m = py_raise(e, PY_HERS_VALUE_ERROR);
+    ps_cat(&m, name);
+    ps_cat(&m, " must be > 0 but was ");
+    ps_repr(&m, x);
+    unit_suffix(&m, unit);
+    return -1;
+}
+
+static int check_range(const char *name, double x, double lo, double hi, const char *unit, PyErr *e) {
+    PyStr m;
+    if (check_finite(name, x, unit, e)) return -1;
+    if (lo <= x && x <= hi) return 0;
+    m = py_raise(e, PY_HERS_VALUE_ERROR);
+    ps_cat(&m, name);
+    ps_cat(&m, " must be in [");
+    ps_repr(&m, lo);
+    ps_cat(&m, ", ");
+    ps_repr(&m, hi);
+    ps_cat(&m, "] but was ");
+    ps_repr(&m, x);
+    unit_suffix(&m, unit);
+    return -1;
+}
+
+/* ------------------------------------------------------------------------------ hers_fmu.hesa */
+static double slope_comp_fit(const Hesa *p) { return p->comp_a1 - 2.0 * p->comp_a2 * p->v_fit; }
+static double slope_ext_fit(const Hesa *p) { return p->ext_a1 + 2.0 * p->ext_a2 * p->v_fit; }
+
+/* HesaParams.__post_init__ (c_comp and c_ext are always given by the FMU) */
+static int hesa_init(Hesa *p, PyErr *e) {
+    struct {
+        const char *name;
+        double value;
+    } fields[17];
+    static const char *const positive[] = {"v_blend", "piston_area", "rod_area", "q_m", "k_gen"};
+    const double pos_values[5] = {p->v_blend, p->piston_area, p->rod_area, p->q_m, p->k_gen};
+    double vb, side_quad[2], side_lin[2];
+    static const char *const side_name[2] = {"compression", "extension"};
+    int i;
+    PyStr m;
+    if (check_positive("v_blend", p->v_blend, "m/s", e)) return -1;
+    vb = p->v_blend;
+    fields[0].name = "comp_a2", fields[0].value = p->comp_a2;
+    fields[1].name = "comp_a1", fields[1].value = p->comp_a1;
+    fields[2].name = "comp_a0", fields[2].value = p->comp_a0;
+    fields[3].name = "c_comp", fields[3].value = p->c_comp;
+    fields[4].name = "c_ext", fields[4].value = p->c_ext;
+    fields[5].name = "ext_a2", fields[5].value = p->ext_a2;
+    fields[6].name = "ext_a1", fields[6].value = p->ext_a1;
+    fields[7].name = "ext_a0", fields[7].value = p->ext_a0;
+    fields[8].name = "v_blend", fields[8].value = p->v_blend;
+    fields[9].name = "v_fit", fields[9].value = p->v_fit;
+    fields[10].name = "piston_area", fields[10].value = p->piston_area;
+    fields[11].name = "rod_area", fields[11].value = p->rod_area;
+    fields[12].name = "q_m", fields[12].value = p->q_m;
+    fields[13].name = "eta_m", fields[13].value = p->eta_m;
+    fields[14].name = "eta_v", fields[14].value = p->eta_v;
+    fields[15].name = "k_gen", fields[15].value = p->k_gen;
+    fields[16].name = "r_int", fields[16].value = p->r_int;
+    for (i = 0; i < 17; i++)
+        if (check_finite(fields[i].name, fields[i].value, "", e)) return -1;
+    for (i = 0; i < 5; i++)
+        if (check_positive(positive[i], pos_values[i], "", e)) return -1;
+    if (check_range("eta_m", p->eta_m, 1e-6, 1.0, "", e)) return -1;
+    if (check_range("eta_v", p->eta_v, 1e-6, 1.0, "", e)) return -1;
+    if (check_range("r_int", p->r_int, 0.0, HUGE_VAL, "Ohm", e)) return -1;
+    if (p->rod_area >= p->piston_area) {
+        m = py_raise(e, PY_HERS_VALUE_ERROR);
+        ps_cat(&m, "rod_area must be < piston_area (");
+        ps_repr(&m, p->piston_area);
+        ps_cat(&m, " m^2) but was ");
+        ps_repr(&m, p->rod_area);
+        ps_cat(&m, " m^2");
+        return -1;
+    }
+    if (p->v_fit <= p->v_blend) {
+        m = py_raise(e, PY_HERS_VALUE_ERROR);
+        ps_cat(&m, "v_fit must be > v_blend (");
+        ps_repr(&m, p->v_blend);
+        ps_cat(&m, " m/s) but was ");
+        ps_repr(&m, p->v_fit);
+        ps_cat(&m, " m/s");
+        return -1;
+    }
+    /* C0 continuity of Eq. 19 at +-v_blend */
+    side_quad[0] = p->comp_a2 * vb * vb - p->comp_a1 * vb + p->comp_a0;
+    side_lin[0] = -p->c_comp * vb;
+    side_quad[1] = p->ext_a2 * vb * vb + p->ext_a1 * vb + p->ext_a0;
+    side_lin[1] = p->c_ext * vb;
+    for (i = 0; i < 2; i++) {
+        double quad = side_quad[i], lin = side_lin[i], al = fabs(lin);
+        double big = al > 1.0 ? al : 1.0; /* max(1.0, abs(lin)) */
+        if (fabs(quad - lin) > 1e-3 * big) {
+            m = py_raise(e, PY_HERS_VALUE_ERROR);
+            ps_cat(&m, "Eq. 19 fit must be continuous at the ");
+            ps_cat(&m, side_name[i]);
+            ps_cat(&m, " edge vd = ");
+            ps_repr(&m, vb);
+            ps_cat(&m, " m/s: quadratic gives ");
+            ps_repr(&m, quad);
+            ps_cat(&m, " N, linear gives ");
+            ps_repr(&m, lin);
+            ps_cat(&m, " N");
+            return -1;
+        }
+    }
+    if (p->c_comp <= 0 || p->c_ext <= 0 || slope_comp_fit(p) <= 0 || slope_ext_fit(p) <= 0)
+        return py_raise_text(e, PY_HERS_VALUE_ERROR, "Eq. 19 fit must have a positive slope dF_d/dvd on [-v_fit, v_fit]");
+    if (py_div(2.0 * PY_PI * p->k_gen, p->q_m * p->eta_m, &p->G, e)) return -1;
+    p->annulus_area = p->piston_area - p->rod_area;
+    return 0;
+}
+
+/* uncontrolled_force: F_d(vd) of Eq. 19, C1-extended past the fitted range [N] */
+static double uncontrolled_force(double vd, const Hesa *p) {
+    double vf;
+    if (vd > 0.0) {
+        if (vd <= p->v_blend) return p->c_ext * vd;
+        if (vd <= p->v_fit) return (p->ext_a2 * vd + p->ext_a1) * vd + p->ext_a0;
+        vf = p->v_fit;
+        return (p->ext_a2 * vf + p->ext_a1) * vf + p->ext_a0 + slope_ext_fit(p) * (vd - vf);
+    }
+    if (vd > -p->v_blend) return p->c_comp * vd;
+    if (vd >= -p->v_fit) return (p->comp_a2 * vd + p->comp_a1) * vd + p->comp_a0;
+    vf = -p->v_fit;
+    return (p->comp_a2 * vf + p->comp_a1) * vf + p->comp_a0 + slope_comp_fit(p) * (vd - vf);
+}
+
+/* current_gain: K(vd) of Eq. 18 with the blend of Eq. 20 [N/A] */
+static double current_gain(double vd, const Hesa *p) {
+    double s = vd <= 0.0 ? -vd / p->v_blend : vd / p->v_blend;
+    if (s > 1.0) s = 1.0;
+    if (vd <= 0.0) return -p->G * p->piston_area * s;
+    return p->G * p->annulus_area * s;
+}
+
+/* damper_force: F(vd, I) of Eq. 20 [N] (vd finite and I >= 0 here: the callers guarantee it) */
+static double damper_force(double vd, double current, const Hesa *p) {
+    return uncontrolled_force(vd, p) + current_gain(vd, p) * current;
+}
+
+/* force_slope: dF/dvd at fixed current [N s/m] */
+static double force_slope(double vd, double current, const Hesa *p) {
+    if (vd > 0.0) {
+        if (vd <= p->v_blend) return p->c_ext + p->G * p->annulus_area * current / p->v_blend;
+        if (vd <= p->v_fit) return p->ext_a1 + 2.0 * p->ext_a2 * vd;
+        return slope_ext_fit(p);
+    }
+    if (vd > -p->v_blend) return p->c_comp + p->G * p->piston_area * current / p->v_blend;
+    if (vd >= -p->v_fit) return p->comp_a1 + 2.0 * p->comp_a2 * vd;
+    return slope_comp_fit(p);
+}
+
+/* current_for_force: the inverse of Eq. 20, clipped to [0, i_max] [A] */
+static double current_for_force(double force, double vd, double i_max, const Hesa *p) {
+    double k = current_gain(vd, p), i;
+    if (k == 0.0) return 0.0;
+    i = (force - uncontrolled_force(vd, p)) / k;
+    if (i <= 0.0) return 0.0;
+    return i > i_max ? i_max : i;
+}
+
+/* table_breakpoints: 0, +-v_blend, five points per quadratic segment, +-v_fit, +-(v_fit + 1.5) [m/s] */
+#if HERS_N_TABLE != 2 * (1 + 5 + 2) + 1 || N_fv_vd != HERS_N_TABLE || N_fv_F != HERS_N_TABLE
+#error "the force-velocity table of hers_fmu.hesa.table_breakpoints changed: update table_breakpoints here"
+#endif
+static void table_breakpoints(const Hesa *p, double out[HERS_N_TABLE]) {
+    double side[8];
+    int k;
+    side[0] = p->v_blend;
+    for (k = 1; k <= 5; k++) side[k] = p->v_blend + (p->v_fit - p->v_blend) * (double)k / 6.0;
+    side[6] = p->v_fit;
+    side[7] = p->v_fit + 1.5;
+    for (k = 0; k < 8; k++) out[k] = -side[7 - k];
+    out[8] = 0.0;
+    for (k = 0; k < 8; k++) out[9 + k] = side[k];
+}
+
+/* GeneratorState of generator(vd, current): the fields the FMU uses */
+typedef struct {
+    double emf, p_elec;
+    int feasible;
+} Gen;
+
+static Gen generator(double vd, double current, const Hesa *p) {
+    Gen g;
+    double area = vd <= 0.0 ? p->piston_area : p->annulus_area;
+    double speed = fabs(vd), s = speed / p->v_blend, flow, n, omega, v_load;
+    if (s > 1.0) s = 1.0;
+    flow = area * speed;
+    n = flow * p->eta_v * s / p->q_m;
+    omega = 2.0 * PY_PI * n;
+    g.emf = p->k_gen * omega;
+    v_load = g.emf - p->r_int * current;
+    g.feasible = v_load >= 0.0;
+    g.p_elec = g.feasible ? current * v_load : 0.0;
+    return g;
+}
+
+/* ------------------------------------------------------------------------------ hers_fmu.control */
+typedef struct {
+    double fd, vd, z2dot, z1dot, z2ddot, tire_defl;
+} Measurement;
+
+/* Measurement.validate */
+static int measurement_validate(const Measurement *m, PyErr *e) {
+    if (check_finite("fd", m->fd, "m", e) || check_finite("vd", m->vd, "m/s", e) ||
+        check_finite("z2dot", m->z2dot, "m/s", e) || check_finite("z1dot", m->z1dot, "m/s", e) ||
+        check_finite("z2ddot", m->z2ddot, "m/s2", e) || check_finite("tire_defl", m->tire_defl, "m", e))
+        return -1;
+    return 0;
+}
+
+/* ControllerParams.__post_init__ */
+static int ctrl_init(const Ctrl *c, PyErr *e) {
+    const double f[15] = {c->I_passive, c->I_max, c->c_sky, c->alpha, c->k_s, c->c_gnd, c->c_hyb, c->alpha_hyb,
+                          c->f_cross, c->k_t, c->lqr_fd, c->lqr_z2dot, c->lqr_tire, c->lqr_z1dot, c->w_harvest};
+    static const char *const names[15] = {"I_passive", "I_max", "c_sky", "alpha", "k_s", "c_gnd", "c_hyb",
+                                          "alpha_hyb", "f_cross", "k_t", "lqr_fd", "lqr_z2dot", "lqr_tire",
+                                          "lqr_z1dot", "w_harvest"};
+    int i;
+    PyStr m;
+    for (i = 0; i < 15; i++)
+        if (check_finite(names[i], f[i], "", e)) return -1;
+    if (check_range("I_max", c->I_max, 0.0, HUGE_VAL, "A", e) ||
+        check_range("I_passive", c->I_passive, 0.0, c->I_max, "A", e) ||
+        check_range("c_sky", c->c_sky, 0.0, HUGE_VAL, "N s/m", e) || check_range("alpha", c->alpha, 0.0, 1.0, "", e) ||
+        check_range("k_s", c->k_s, 0.0, HUGE_VAL, "N/m", e) || check_range("c_gnd", c->c_gnd, 0.0, HUGE_VAL, "N s/m", e) ||
+        check_range("c_hyb", c->c_hyb, 0.0, HUGE_VAL, "N s/m", e) ||
+        check_range("alpha_hyb", c->alpha_hyb, 0.0, 1.0, "", e) ||
+        check_range("f_cross", c->f_cross, 0.0, HUGE_VAL, "Hz", e))
+        return -1;
+    if (!(c->k_t > 0.0)) {
+        m = py_raise(e, PY_HERS_VALUE_ERROR);
+        ps_cat(&m, "k_t must be > 0 but was ");
+        ps_repr(&m, c->k_t);
+        ps_cat(&m, " (N/m)");
+        return -1;
+    }
+    return check_range("w_harvest", c->w_harvest, 0.0, 1.0, "", e);
+}
+
+typedef double Law(const Measurement *m, const Ctrl *c, const Hesa *h);
+
+/* _agree: a b > 0, by signs */
+static int agree(double a, double b) { return (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0); }
+
+/* _realise: the current for a desired damper force, 0 where force vd <= 0 */
+static double realise(double force, const Measurement *m, const Ctrl *c, const Hesa *h) {
+    if (!agree(force, m->vd)) return 0.0;
+    return current_for_force(force, m->vd, c->I_max, h);
+}
+
+static double law_passive(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    (void)m;
+    (void)h;
+    return c->I_passive;
+}
+
+static double law_npc(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    if (m->fd * m->vd >= 0.0) return 0.0;
+    return current_for_force(-c->k_s * m->fd, m->vd, c->I_max, h);
+}
+
+static double law_skyhook(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    return realise(c->c_sky * (m->z2dot - c->alpha * m->z1dot), m, c, h);
+}
+
+static double law_groundhook(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    return realise(-c->c_gnd * m->z1dot, m, c, h);
+}
+
+static double law_hybrid(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    double vd = m->vd;
+    double s_sky = agree(m->z2dot, vd) ? m->z2dot : 0.0;
+    double s_gnd = agree(-m->z1dot, vd) ? -m->z1dot : 0.0;
+    return realise(c->c_hyb * (c->alpha_hyb * s_sky + (1.0 - c->alpha_hyb) * s_gnd), m, c, h);
+}
+
+static double law_add(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    (void)h;
+    return agree(m->z2ddot, m->vd) ? c->I_max : 0.0;
+}
+
+static double law_sh_add(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    double a = 2.0 * PY_PI * c->f_cross;
+    int on;
+    (void)h;
+    if (fabs(m->z2ddot) <= a * fabs(m->z2dot))
+        on = agree(m->z2dot, m->vd);
+    else
+        on = agree(m->z2ddot, m->vd);
+    return on ? c->I_max : 0.0;
+}
+
+static double law_pdd(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    double vd = m->vd, c_min, c_max, p_fd;
+    if (vd == 0.0) return 0.0;
+    c_min = uncontrolled_force(vd, h) / vd;
+    c_max = damper_force(vd, c->I_max, h) / vd;
+    p_fd = c->k_s * m->fd * vd;
+    if (p_fd + c_min * vd * vd >= 0.0) return 0.0;
+    if (p_fd + c_max * vd * vd <= 0.0) return c->I_max;
+    return current_for_force(-c->k_s * m->fd, vd, c->I_max, h);
+}
+
+static double law_lqr(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    double f = c->lqr_fd * m->fd + c->lqr_z2dot * m->z2dot + c->lqr_tire * m->tire_defl + c->lqr_z1dot * m->z1dot;
+    return realise(f, m, c, h);
+}
+
+static double law_npc_harvest(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    double i_npc = law_npc(m, c, h), w = c->w_harvest, v_e, r, i_h;
+    if (w == 0.0 || m->vd == 0.0) return i_npc;
+    v_e = generator(m->vd, 0.0, h).emf;
+    r = h->r_int;
+    if (r == 0.0) {
+        i_h = c->I_max;
+    } else {
+        double x = v_e / (2.0 * r);
+        i_h = x < c->I_max ? x : c->I_max; /* min(I_max, x) */
+    }
+    return (1.0 - w) * i_npc + w * i_h;
+}
+
+/* the registry of hers_fmu.control, by the ids of the controller parameter */
+static Law *const LAWS[] = {
+    [controller_passive] = law_passive, [controller_npc] = law_npc, [controller_skyhook] = law_skyhook,
+    [controller_groundhook] = law_groundhook, [controller_hybrid] = law_hybrid, [controller_add] = law_add,
+    [controller_sh_add] = law_sh_add, [controller_pdd] = law_pdd, [controller_lqr] = law_lqr,
+    [controller_npc_harvest] = law_npc_harvest,
+};
+typedef char every_law_has_c_code[sizeof LAWS / sizeof LAWS[0] == N_controller ? 1 : -1];
+
+/* command_current: the law's current, clipped to [0, I_max] (a NaN becomes the open circuit) */
+static int command_current(const ModelDerived *d, const Measurement *m, double *out, PyErr *e) {
+    double i;
+    if (measurement_validate(m, e)) return -1;
+    i = LAWS[d->law](m, &d->ctrl, &d->hesa);
+    if (!(i > 0.0))
+        *out = 0.0;
+    else
+        *out = i > d->ctrl.I_max ? d->ctrl.I_max : i;
+    return 0;
+}
+
+/* ------------------------------------------------------------------------------ the FMU */
+static double *table_F(ModelVariables *v, int j) { return (double *)(void *)((char *)v + SEQ_fv_F[j]); }
+static double *table_vd(ModelVariables *v, int j) { return (double *)(void *)((char *)v + SEQ_fv_vd[j]); }
+
+/* a damper model: the outputs for the present inputs (HersController.update_outputs) */
+typedef int Damper(Slave *S, PyErr *e);
+
+/* damper = hesa: the law picks the current, the HESA gives the force */
+static int mode_hesa(Slave *S, PyErr *e) {
+    ModelVariables *v = &S->s.v;
+    const ModelDerived *d = &S->s.d;
+    const Hesa *hp = &d->hesa;
+    Measurement m;
+    double current, vd, f, slope;
+    Gen g;
+    int j;
+    m.fd = v->fd;
+    m.vd = v->vd;
+    m.z2dot = v->z2dot;
+    m.z1dot = v->z1dot;
+    m.z2ddot = v->z2ddot;
+    if (py_div(v->F_tire, v->k_t, &m.tire_defl, e)) return -1;
+    if (command_current(d, &m, &current, e)) return -1;
+    vd = m.vd;
+    f = damper_force(vd, current, hp);
+    slope = force_slope(vd, current, hp);
+    v->F = f;
+    v->I = current;
+    v->dF_dvd = slope;
+    v->F_0 = f - slope * vd;
+    for (j = 0; j < HERS_N_TABLE; j++) *table_F(v, j) = d->table_base[j] + d->table_gain[j] * current;
+    v->P_mech = f * vd;
+    v->P_net = (v->k_s * m.fd + f) * vd;
+    g = generator(vd, current, hp);
+    v->P_elec = g.p_elec;
+    v->current_feasible = g.feasible;
+    v->in_fit_range = -hp->v_fit <= vd && vd <= hp->v_fit;
+    return 0;
+}
+
+/* damper = linear: F = c_lin vd, the law and the generator bypassed (HersController._linear) */
+static int mode_linear(Slave *S, PyErr *e) {
+    ModelVariables *v = &S->s.v;
+    double vd = v->vd, f = v->c_lin * vd;
+    int j;
+    (void)e;
+    v->F = f;
+    v->I = 0.0;
+    v->dF_dvd = v->c_lin;
+    v->F_0 = 0.0;
+    for (j = 0; j < HERS_N_TABLE; j++) *table_F(v, j) = v->c_lin * S->s.d.table_vd[j];
+    v->P_mech = f * vd;
+    v->P_net = (v->k_s * v->fd + f) * vd;
+    v->P_elec = 0.0;
+    v->current_feasible = 1;
+    v->in_fit_range = 1;
+    return 0;
+}
+
+static Damper *const DAMPERS[] = {[damper_hesa] = mode_hesa, [damper_linear] = mode_linear};
+typedef char every_damper_has_c_code[sizeof DAMPERS / sizeof DAMPERS[0] == N_damper ? 1 : -1];
+
+void model_init_hidden(ModelHidden *h) { h->none = 0; }
+
+int model_hidden_problem(const SlaveState *st, PyStr *why) {
+    (void)st;
+    (void)why;
+    return 0;
+}
+
+/* HersController.configure */
+int model_configure(Slave *S, PyErr *e) {
+    ModelVariables *v = &S->s.v;
+    ModelDerived *d = &S->s.d;
+    Hesa *h = &d->hesa;
+    Ctrl *c = &d->ctrl;
+    int j;
+    h->comp_a2 = v->comp_a2, h->comp_a1 = v->comp_a1, h->comp_a0 = v->comp_a0, h->c_comp = v->c_comp;
+    h->c_ext = v->c_ext, h->ext_a2 = v->ext_a2, h->ext_a1 = v->ext_a1, h->ext_a0 = v->ext_a0;
+    h->v_blend = v->v_blend, h->v_fit = v->v_fit, h->piston_area = v->piston_area, h->rod_area = v->rod_area;
+    h->q_m = v->q_m, h->eta_m = v->eta_m, h->eta_v = v->eta_v, h->k_gen = v->k_gen, h->r_int = v->r_int;
+    if (hesa_init(h, e)) return -1;
+    c->I_passive = v->I_passive, c->I_max = v->I_max, c->c_sky = v->c_sky, c->alpha = v->alpha;
+    c->k_s = v->k_s, c->c_gnd = v->c_gnd, c->c_hyb = v->c_hyb, c->alpha_hyb = v->alpha_hyb;
+    c->f_cross = v->f_cross, c->k_t = v->k_t, c->lqr_fd = v->lqr_fd, c->lqr_z2dot = v->lqr_z2dot;
+    c->lqr_tire = v->lqr_tire, c->lqr_z1dot = v->lqr_z1dot, c->w_harvest = v->w_harvest;
+    if (ctrl_init(c, e)) return -1;
+    d->law = v->controller; /* law_name(controller): the setter admits only registered ids */
+    table_breakpoints(h, d->table_vd);
+    for (j = 0; j < HERS_N_TABLE; j++) {
+        d->table_base[j] = uncontrolled_force(d->table_vd[j], h);
+        d->table_gain[j] = current_gain(d->table_vd[j], h);
+        *table_vd(v, j) = d->table_vd[j];
+    }
+    return 0;
+}
+
+/* HersController.update_outputs */
+int model_update_outputs(Slave *S, PyErr *e) {
+    int32_t mode = S->s.v.damper;
+    if (mode < 0 || mode >= N_damper) mode = damper_hesa; /* the setter admits only declared models */
+    return DAMPERS[mode](S, e);
+}
+
+/* HersController.step: sample the inputs, hold the current over the step */
+int model_step(Slave *S, double t, double h, PyErr *e) {
+    (void)t;
+    (void)h;
+    return model_update_outputs(S, e) ? -1 : 1;
+}
+
+/* dF/dvd at the held current: the local slope of the damper force (the dF_dvd output) */
+int model_directional_derivative(const Slave *S, uint32_t unknown, uint32_t known, double *d) {
+    const HersVar *u = slave_var(unknown), *k = slave_var(known);
+    if (u == NULL || k == NULL || u->causality != HC_OUTPUT || k->causality != HC_INPUT || u->type != HV_REAL ||
+        k->type != HV_REAL)
+        return -1;
+    *d = (unknown == vr_F && known == vr_vd) ? S->s.v.dF_dvd : 0.0;
+    return 0;
+}
