@@ -2,6 +2,8 @@
 
     python build_fmu.py                      # fmus/HersController.fmu, QuarterCar.fmu, Road.fmu, HersSystem.ssp
     python build_fmu.py --out DIR Road       # only the named FMUs, into DIR
+    python build_fmu.py --native             # native C FMUs, FMI 2.0: fmus/native/*.fmu and HersSystem.ssp
+    python build_fmu.py --native --fmi 3     # native C FMUs, FMI 3.0: fmus/native/fmi3/*.fmu
 
 Prints each file it wrote; on failure prints one line naming the file and exits 1.
 """
@@ -18,19 +20,33 @@ from fmus.build import MODELS, BuildError, build  # noqa: E402
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("names", nargs="*", metavar="NAME", help=f"FMUs to build (default: all of {', '.join(MODELS)})")
-    ap.add_argument("--out", default=str(ROOT / "fmus"), help="output folder (default: fmus/)")
+    ap.add_argument("--out", help="output folder (default: fmus/, fmus/native/ or fmus/native/fmi3/)")
     ap.add_argument("--no-guard", action="store_true", help="skip the native guard (debugging only)")
+    ap.add_argument("--native", action="store_true", help="build the native C FMUs (no Python on the host)")
+    ap.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version of the native FMUs (default 2)")
     args = ap.parse_args(argv)
     unknown = [n for n in args.names if n not in MODELS]
     if unknown:
         print(f"build_fmu.py: unknown FMU {unknown[0]!r}; choose from {', '.join(MODELS)}", file=sys.stderr)
         return 2
-    out = Path(args.out)
+    if args.fmi == 3 and not args.native:
+        print("build_fmu.py: --fmi 3 needs --native (the pythonfmu build is FMI 2.0)", file=sys.stderr)
+        return 2
+    if args.native:
+        from fmus.native.build import NATIVE_DIR, build_all_native
+        out = Path(args.out or (NATIVE_DIR if args.fmi == 2 else NATIVE_DIR / "fmi3"))
+
+        def build_named(names):
+            return build_all_native(out, args.fmi, names)
+    else:
+        out = Path(args.out or ROOT / "fmus")
+
+        def build_named(names):
+            return [build(name, out, guard=not args.no_guard) for name in names]
     try:
-        for name in args.names or list(MODELS):
-            path = build(name, out, guard=not args.no_guard)
+        for path in build_named(args.names or list(MODELS)):
             print(f"built {path} ({path.stat().st_size / 1024:.0f} kB)")
-        if all((out / f"{n}.fmu").exists() for n in MODELS):
+        if args.fmi == 2 and all((out / f"{n}.fmu").exists() for n in MODELS):
             from cosim.ssp import write_system_ssp
             ssp = write_system_ssp(out / "HersSystem.ssp", {n: out / f"{n}.fmu" for n in MODELS})
             print(f"built {ssp} ({ssp.stat().st_size / 1024:.0f} kB)")

@@ -23,6 +23,26 @@ def fmu_dir(tmp_path_factory):
     return Path(out)
 
 
+@pytest.fixture(scope="session")
+def native_fmu_dir(tmp_path_factory):
+    """The native FMI 2.0 FMUs and their HersSystem.ssp, built once per session by `build_fmu.py --native`."""
+    out = tmp_path_factory.mktemp("native_fmus")
+    proc = subprocess.run([sys.executable, os.path.join(ROOT, "build_fmu.py"), "--native", "--out", str(out)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    return Path(out)
+
+
+@pytest.fixture(scope="session")
+def native3_fmu_dir(tmp_path_factory):
+    """The native FMI 3.0 FMUs, built once per session by `build_fmu.py --native --fmi 3`."""
+    out = tmp_path_factory.mktemp("native3_fmus")
+    proc = subprocess.run([sys.executable, os.path.join(ROOT, "build_fmu.py"), "--native", "--fmi", "3", "--out",
+                           str(out)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    return Path(out)
+
+
 @pytest.fixture(autouse=True)
 def _fmpy_logger_proxy_repaired():
     """fmpy.simulate_fmu / simulate_ssp leave fmpy's global logger proxy dangling (cosim.master.repair_fmpy_logger)."""

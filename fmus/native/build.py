@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import html
+import os
 import shutil
 import subprocess
 import tempfile
@@ -93,10 +94,10 @@ def build_description(name: str, fmi_version: int) -> bytes:
                     description="C99; compile with the FMI headers of the importer on the include path, "
                                 "without -ffast-math, and link libm")
     fs = SubElement(bc, "SourceFileSet", language="C99")
-    SubElement(fs, "PreprocessorDefinition", name="FMI_VERSION", value=str(fmi_version),
-               description="the FMI version these sources implement (also set by fmi_version.h)")
     for f in source_files(fmi_version):
         SubElement(fs, "SourceFile", name=f)
+    SubElement(fs, "PreprocessorDefinition", name="FMI_VERSION", value=str(fmi_version),
+               description="the FMI version these sources implement (also set by fmi_version.h)")
     SubElement(bc, "Library", name="m", description="libm (cos, sin, exp, log, sqrt, pow)")
     return _pretty(root)
 
@@ -156,8 +157,8 @@ def _compile(stage: Path, out: Path, fmi_version: int) -> None:
         raise BuildError(f"gcc failed to compile {out.name} (exit {proc.returncode}):\n{proc.stderr}")
 
 
-def build_native(name: str, out_dir, fmi_version: int = 2) -> Path:
-    """Build one native FMU and return its path ``out_dir/<name>.fmu``."""
+def build_native(name: str, out_dir, fmi_version: int = 2, iface: I.Interface | None = None) -> Path:
+    """Build one native FMU and return its path ``out_dir/<name>.fmu`` (`iface`: its interface, if read)."""
     if name not in MODELS:
         raise BuildError(f"unknown FMU {name!r}; choose from {', '.join(MODELS)}")
     if fmi_version not in BY_VERSION:
@@ -165,7 +166,7 @@ def build_native(name: str, out_dir, fmi_version: int = 2) -> Path:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     target = out_dir / f"{name}.fmu"
-    iface = I.describe(name)
+    iface = iface or I.describe(name)
     generation_tool = f"hers-fmu native build (fmus/native), FMI {fmi_version}.0"
     with tempfile.TemporaryDirectory(prefix=f"hers_native_{name}_") as tmp:
         root = Path(tmp) / "fmu"
@@ -198,5 +199,12 @@ def build_native(name: str, out_dir, fmi_version: int = 2) -> Path:
 
 
 def build_all_native(out_dir, fmi_version: int = 2, names=None) -> list[Path]:
-    """Build the named native FMUs (default: all) and return their paths."""
-    return [build_native(n, out_dir, fmi_version) for n in (names or list(MODELS))]
+    """Build the named native FMUs (default: all) and return their paths, compiling side by side."""
+    from concurrent.futures import ThreadPoolExecutor
+    names = list(names or MODELS)
+    for n in names:
+        if n not in MODELS:
+            raise BuildError(f"unknown FMU {n!r}; choose from {', '.join(MODELS)}")
+    ifaces = {n: I.describe(n) for n in names}  # imports: one at a time
+    with ThreadPoolExecutor(max_workers=max(1, min(len(names), os.cpu_count() or 1))) as pool:
+        return list(pool.map(lambda n: build_native(n, out_dir, fmi_version, ifaces[n]), names))

@@ -356,9 +356,9 @@ fmi2Status hers_inner_fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind
 
 fmi2Status hers_inner_fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
     INNER(c);
-    (void)s;
-    (void)value;
-    return unsupported(in, "fmi2GetBooleanStatus");
+    if (s != fmi2Terminated) return unsupported(in, "fmi2GetBooleanStatus for this status kind");
+    *value = fmi2False; /* the model never asks the master to end the simulation */
+    return fmi2OK;
 }
 
 fmi2Status hers_inner_fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
