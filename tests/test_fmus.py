@@ -33,6 +33,17 @@ CONTRACT = {
 }
 
 
+@pytest.fixture(scope="module", params=["pythonfmu", "native"])
+def fmu_dir(request, fmu_dir, native_fmu_dir):
+    """Every test of this file that takes fmu_dir runs on the pythonfmu FMUs and on the native (C) ones."""
+    return fmu_dir if request.param == "pythonfmu" else native_fmu_dir
+
+
+def is_native(fmu_dir):
+    with zipfile.ZipFile(fmu_dir / "Road.fmu") as z:
+        return "sources/buildDescription.xml" in z.namelist()
+
+
 def fmu(fmu_dir, name):
     return fmu_dir / f"{name}.fmu"
 
@@ -81,6 +92,8 @@ def test_documentation_lists_variables(fmu_dir, name):
 
 
 def test_unique_module_names(fmu_dir):
+    if is_native(fmu_dir):
+        pytest.skip("pythonfmu build only: the native FMUs carry no Python modules")
     mods = set()
     for name in MODELS:
         with zipfile.ZipFile(fmu(fmu_dir, name)) as z:

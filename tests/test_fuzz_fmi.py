@@ -1013,6 +1013,11 @@ def child_main(argv):
 if __name__ != "__main__":
     import pytest
 
+    @pytest.fixture(scope="module", params=["pythonfmu", "native"])
+    def fmu_dir(request, fmu_dir, native_fmu_dir):
+        """The fuzzer runs over the pythonfmu FMUs and over the native (C) ones."""
+        return fmu_dir if request.param == "pythonfmu" else native_fmu_dir
+
     @pytest.fixture(scope="module")
     def children(fmu_dir, tmp_path_factory):
         """Start one child per FMU at once (2 cores), so that the file stays short."""
