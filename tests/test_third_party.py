@@ -66,6 +66,12 @@ def cache():
     c.close()
 
 
+@pytest.fixture(scope="module", params=["pythonfmu", "native"])
+def fmu_dir(request, fmu_dir, native_fmu_dir):
+    """Every master runs the SSP of the pythonfmu FMUs and that of the native (C) FMUs."""
+    return fmu_dir if request.param == "pythonfmu" else native_fmu_dir
+
+
 @pytest.fixture(scope="module")
 def ssp(fmu_dir):
     return fmu_dir / "HersSystem.ssp"
@@ -199,6 +205,8 @@ def test_ecos_cli_without_preload_runs_on_zeros(sandbox, ssp):
     (``undefined symbol: _Py_NoneStruct``). Then fmi2Instantiate returns fmi2Error, shown only at
     ``-l debug``, and Ecos carries on: rc 0 and a CSV of zeros. (An unguarded pythonfmu FMU segfaults
     instead.) The sandbox removes whatever the failed run leaves."""
+    if "native" in ssp.parent.name:
+        pytest.skip("pythonfmu build only: the native FMUs need no libpython (test_native_fmus runs them so)")
     binaries = M.ecos_binaries(sandbox.work / "bin")
     system = M.unpack_ssp(ssp, sandbox.work / "HersSystem")
     run = M.run_ecos_cli(system, H, 0.05, sandbox.work / "run", binaries["ecos"].parent, preload=False,
