@@ -2,8 +2,8 @@
 
     python benchmarks/bench_cosim.py [--json PATH] [--seconds 20] [--quick] [--skip-accuracy] [--plot PNG]
 
-Speed: one process, the same FMUs (built fresh into a temporary folder) and
-the same scenario (random road, G_q = 256e-6, 20 m/s, NPC, h = 1 ms) in
+Speed: one process, the same FMUs (built fresh into a temporary folder: the
+pythonfmu build and the native C build, rows ending in _native) and the same scenario (random road, G_q = 256e-6, 20 m/s, NPC, h = 1 ms) in
 cosim's master, fmpy.ssp.simulate_ssp, Ecos (pinned to one core: its worker
 threads otherwise fight over the GIL) and a pure-Python monolithic loop of
 the same equations.  Prints us/step, the real-time factor at 1 kHz and the
@@ -39,9 +39,9 @@ VALUES = {"Road": {"profile": 2, "Gq": 256e-6, "v0": 20.0, "seed": 1}, "HersCont
 LAWS = {"passive": 0, "npc": 1, "skyhook": 2}
 
 
-def build(out):
-    subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--out", str(out)], check=True,
-                   capture_output=True)
+def build(out, native=False):
+    subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--out", str(out)] + (["--native"] if native else []),
+                   check=True, capture_output=True)
     return Path(out) / "HersSystem.ssp"
 
 
@@ -63,7 +63,7 @@ def us_monolithic(seconds):
 
 
 def call_floor(ssp_dir):
-    """us per fmi2GetReal / fmi2DoStep call into a pythonfmu FMU (Road), through ctypes."""
+    """us per fmi2GetReal / fmi2DoStep call into the Road FMU of `ssp_dir` (pythonfmu or native), through ctypes."""
     import ctypes
 
     from cosim.master import FmuCache, _Unit, make_callbacks  # noqa: F401
@@ -220,8 +220,21 @@ def main(argv=None):
             us["ecos_pinned_norecord"] = masters.run_ecos(ssp, 1e-3, seconds, VALUES, pin=True, record=False).us_per_step
         except Exception as e:  # Ecos needs libtbb12; report, do not hide
             results["ecos_error"] = str(e)
+        # the native (C) FMUs: the same SSP and scenario, no Python in the FMUs
+        nssp = build(Path(tmp) / "native", native=True)
+        us_cosim(nssp, 0.2, "jacobi", cache)
+        us["cosim_gauss_seidel_native"] = us_cosim(nssp, seconds, "gauss-seidel", cache)
+        us["cosim_jacobi_native"] = us_cosim(nssp, seconds, "jacobi", cache)
+        us["simulate_ssp_native"] = masters.run_simulate_ssp(nssp, 1e-3, seconds, VALUES).us_per_step
+        try:
+            us["ecos_pinned_native"] = masters.run_ecos(nssp, 1e-3, seconds, VALUES, pin=True).us_per_step
+            us["ecos_pinned_norecord_native"] = masters.run_ecos(nssp, 1e-3, seconds, VALUES, pin=True,
+                                                                 record=False).us_per_step
+        except Exception as e:
+            results["ecos_native_error"] = str(e)
         us["monolithic_python"] = us_monolithic(seconds)
         cache.close()
+        results["native_calls"] = dict(zip(("getReal_us", "doStep_us"), call_floor(Path(tmp) / "native")))
         get_us, step_us = call_floor(tmp)
         calls = {"Road": 2, "QuarterCar": 3, "HersController": 4}  # set/doStep/get(+getBoolean) per step
         floor = get_us * (sum(calls.values()) - 3) + step_us * 3
@@ -234,6 +247,8 @@ def main(argv=None):
             print(f"{k:22s} {v:8.1f}  {1e3 / v:9.1f}   {us['simulate_ssp'] / v:8.2f}")
         print(f"floor: {sum(calls.values())} FMU calls/step, getReal {get_us:.2f} us, doStep {step_us:.2f} us "
               f"-> {floor:.1f} us/step before any master work")
+        nc = results["native_calls"]
+        print(f"native Road FMU through ctypes: getReal {nc['getReal_us']:.2f} us, doStep {nc['doStep_us']:.2f} us")
         prof = profile_cosim(ssp, 1.0 if args.quick else 3.0)
         results["profile_top"] = "\n".join(prof.splitlines()[:40])
         print(results["profile_top"])

@@ -14,13 +14,16 @@
  *     link TO VR_IN FROM VR_OUT        a connection (Real)
  *     record NAME VR                   a Real output to print
  *     run T0 H N
- * C99, POSIX dlopen; compiled by tests/test_native_fmus.py.
+ *     time                             also print the wall time per communication step to stderr
+ * C99, POSIX dlopen and clock_gettime; compiled by tests/test_native_fmus.py and benchmarks/bench_native.py.
  */
+#define _POSIX_C_SOURCE 200809L
 #include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "fmi2Functions.h"
 
@@ -114,6 +117,8 @@ int main(int argc, char **argv) {
     int n_values = 0;
     double t0 = 0.0, h = 1e-3;
     long n = 0;
+    int timed = 0;
+    struct timespec w0, w1;
     char guids[MAX_FMUS][128];
     FILE *plan;
     if (argc != 2) die("usage", "native_host PLAN");
@@ -154,6 +159,8 @@ int main(int argc, char **argv) {
         } else if (sscanf(line, "record %63s %1023s", a, b) == 2) {
             rec_fmu[n_rec] = find(a);
             rec_vr[n_rec++] = (fmi2ValueReference)strtoul(b, NULL, 10);
+        } else if (strncmp(line, "time", 4) == 0) {
+            timed = 1;
         } else if (sscanf(line, "run %1023s %1023s %1023s", a, b, c) == 3) {
             t0 = strtod(a, NULL);
             h = strtod(b, NULL);
@@ -186,6 +193,7 @@ int main(int argc, char **argv) {
         exchange(order[i]);
         check(fmus[order[i]].exit_init(fmus[order[i]].c), &fmus[order[i]], "fmi2ExitInitializationMode");
     }
+    clock_gettime(CLOCK_MONOTONIC, &w0);
     for (k = 0; k <= n; k++) {
         double t = t0 + (double)k * h;
         if (k > 0) {
@@ -203,6 +211,10 @@ int main(int argc, char **argv) {
         }
         printf("\n");
     }
+    clock_gettime(CLOCK_MONOTONIC, &w1);
+    if (timed && n > 0)
+        fprintf(stderr, "us_per_step %.4f\n",
+                ((double)(w1.tv_sec - w0.tv_sec) * 1e6 + (double)(w1.tv_nsec - w0.tv_nsec) * 1e-3) / (double)n);
     for (i = 0; i < n_fmus; i++) {
         fmus[i].terminate(fmus[i].c);
         fmus[i].free_instance(fmus[i].c);
