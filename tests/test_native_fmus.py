@@ -197,6 +197,24 @@ def test_fmu_contents(native_fmu_dir, native3_fmu_dir, version):
         assert {"sources/config.h", "sources/model.c", "sources/model_interface.h"} <= names
 
 
+@pytest.mark.skipif(subprocess.run(["uname", "-m"], capture_output=True, text=True).stdout.strip() != "x86_64",
+                    reason="checks x86-64 FMA instructions")
+def test_sources_forbid_fused_multiply_add_whatever_the_flags(native_fmu_dir, tmp_path):
+    """strict_fp.h turns contraction off even when a tool compiles with -mfma -ffp-contract=fast (as gcc does by
+    default on aarch64): no vfmadd in the model code.  -ffast-math is refused outright."""
+    from fmus.guard.guard import find_fmi2_headers
+    with zipfile.ZipFile(native_fmu_dir / "QuarterCar.fmu") as z:
+        z.extractall(tmp_path)
+    src = tmp_path / "sources"
+    flags = ["gcc", "-std=gnu99", "-O3", "-I", str(src), "-I", str(find_fmi2_headers()), "-c"]
+    obj = tmp_path / "model.o"
+    subprocess.run(flags + ["-mfma", "-ffp-contract=fast", str(src / "model.c"), "-o", str(obj)], check=True)
+    disassembly = subprocess.run(["objdump", "-d", str(obj)], capture_output=True, text=True, check=True).stdout
+    assert "vfmadd" not in disassembly and "vfmsub" not in disassembly
+    proc = subprocess.run(flags + ["-ffast-math", str(src / "model.c"), "-o", str(obj)], capture_output=True, text=True)
+    assert proc.returncode != 0 and "-ffast-math" in proc.stderr
+
+
 def _needed(so):
     out = subprocess.run(["readelf", "-d", str(so)], capture_output=True, text=True, check=True).stdout
     return set(re.findall(r"\(NEEDED\)\s+Shared library: \[([^\]]+)\]", out))

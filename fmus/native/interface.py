@@ -164,7 +164,7 @@ def describe(model: str) -> Interface:
         v = Variable(name=var.name, vr=vr, kind=kind, causality=causality,
                      variability=var.variability.name if var.variability is not None else "continuous",
                      unit=unit, lo=None if kind == "Integer" else lo, hi=None if kind == "Integer" else hi,
-                     positive=bool(positive), value=getattr(slave, var.name), description=var.description or "",
+                     positive=bool(positive), value=var.getter(), description=var.description or "",
                      allowed=allowed, messages=_messages(slave, var.name, kind, lo, hi, positive))
         by_vr[vr] = v
     variables = [by_vr[vr] for vr in sorted(by_vr)]
@@ -174,8 +174,20 @@ def describe(model: str) -> Interface:
     for cname, dotted in CONSTANTS.get(model, {}).items():
         mod, attr = dotted.rsplit(".", 1)
         constants[cname] = getattr(importlib.import_module(mod), attr)
-    return Interface(name=model, script=script, variables=variables, xml=xml, why_not=slave._why_not,
+    return Interface(name=model, script=script, variables=variables, xml=xml, why_not=_why_not(slave),
                      constants=constants, description=getattr(cls, "description", "") or "")
+
+
+def _why_not(slave) -> str:
+    """The reason a fresh slave gives for not stepping, read from what its do_step logs."""
+    slave.log_queue.clear()
+    ok = slave.do_step(0.0, 1e-3)
+    prefix = f"{slave.instance_name}: cannot step: "
+    msgs = [m.msg for m in slave.log_queue if m.msg.startswith(prefix)]
+    slave.log_queue.clear()
+    if ok or len(msgs) != 1:
+        raise ValueError(f"{type(slave).__name__}: a fresh slave must refuse to step with one '{prefix}...' message")
+    return msgs[0][len(prefix):]
 
 
 def native_guid(iface: Interface, sources_digest: str) -> str:
