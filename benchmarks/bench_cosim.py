@@ -3,9 +3,10 @@
     python benchmarks/bench_cosim.py [--json PATH] [--seconds 20] [--quick] [--skip-accuracy] [--plot PNG]
 
 Speed: one process, the same FMUs (built fresh into a temporary folder: the
-pythonfmu build and the native C build, rows ending in _native) and the same scenario (random road, G_q = 256e-6, 20 m/s, NPC, h = 1 ms) in
-cosim's master, fmpy.ssp.simulate_ssp, Ecos (pinned to one core: its worker
-threads otherwise fight over the GIL) and a pure-Python monolithic loop of
+pythonfmu build and the native C build, rows ending in _native) and the same
+scenario (random road, G_q = 256e-6, 20 m/s, NPC, h = 1 ms) in cosim's master,
+fmpy.ssp.simulate_ssp, Ecos (pinned to one core: its worker threads otherwise
+fight over the GIL) and a pure-Python monolithic loop of
 the same equations.  Prints us/step, the real-time factor at 1 kHz and the
 ratios; the JSON holds ``us_per_step`` per engine and
 ``speedup_vs_simulate_ssp``.  The floor is the cost of one call into a

@@ -15,7 +15,6 @@ directional derivatives, and no Python on the host.
 """
 from __future__ import annotations
 
-import ctypes
 import math
 import re
 import shutil
@@ -261,7 +260,9 @@ def _sequence(model: Model, seed=3):
     values = [("Integer", model.by_name["profile"]["vr"], 2)] if "profile" in model.by_name else []
     if "controller" in model.by_name:
         values = [("Integer", model.by_name["controller"]["vr"], 1)]
-    draw = (lambda lo: abs(float(rng.normal(0, 0.2))) if lo else float(rng.normal(0, 0.2)))
+    def draw(non_negative):
+        x = float(rng.normal(0, 0.2))
+        return abs(x) if non_negative else x
     return {"values": values, "inputs": [[(vr, draw(lo)) for vr, lo in ins] for _ in range(200)]}
 
 
@@ -330,7 +331,7 @@ def test_fmi3_same_numbers_as_fmi2(native_fmu_dir, native3_fmu_dir, name):
     msgs = []
     s, vr = _fmu3(native3_fmu_dir, name, msgs)
     try:
-        for vtype, r, x in seq["values"]:
+        for _, r, x in seq["values"]:
             s.setInt32([r], [x])
         s.enterInitializationMode(startTime=0.0)
         s.exitInitializationMode()

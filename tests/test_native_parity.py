@@ -16,9 +16,8 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 import zlib
-from ctypes import byref, c_double, c_int, c_void_p
+from ctypes import byref, c_double, c_int
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +25,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from native_util import DISCARD, ERROR, MODELS, OK, WARNING, Model, Raw, bits, normalise, read_everything
+from native_util import DISCARD, MODELS, OK, WARNING, Model, Raw, bits, normalise, read_everything
 
 TOL = 1e-12
 NIGHTLY = int(os.environ.get("HERS_NATIVE_EXAMPLES", "0") or 0)
@@ -201,8 +200,8 @@ def test_every_law_and_damper_mode(models, law, damper):
 
 
 # ------------------------------------------------------------------------------------------------ calls
-REAL_SPECIALS = [math.nan, math.inf, -math.inf, 0.0, -0.0, 5e-324, -5e-324, 1e-300, 1e300, -1e300, 1.7976931348623157e308,
-                 -1.7976931348623157e308, 1e-9, 1e-6, -1.0, 1.0, 2.0, 0.5, 99.0]
+REAL_SPECIALS = [math.nan, math.inf, -math.inf, 0.0, -0.0, 5e-324, -5e-324, 1e-300, 1e300, -1e300,
+                 1.7976931348623157e308, -1.7976931348623157e308, 1e-9, 1e-6, -1.0, 1.0, 2.0, 0.5, 99.0]
 INT_SPECIALS = [0, 1, -1, 2, 5, 9, 10, 17, 99, 2 ** 31 - 1, -(2 ** 31)]
 H_VALUES = [1e-3, 5e-4, 2e-3, 1e-2, 0.0, -0.0, -1e-3, math.inf, math.nan, 5e-324, 1e-300, 0.1, 1.0, 1e-5]
 
@@ -251,7 +250,8 @@ def call_ops(model: Model):
         st.just(("enter",)), st.just(("exit",)), st.just(("exit",)), st.just(("terminate",)), st.just(("reset",)),
         st.just(("bring_up",)), st.just(("bring_up",)),
         real_set, real_set, real_set, int_set, bool_set, many,
-        st.tuples(st.just("step"), st.sampled_from([0.0, 0.0, 0.0, 0.0, -0.5, 1.0, math.nan]), st.sampled_from(H_VALUES)),
+        st.tuples(st.just("step"), st.sampled_from([0.0, 0.0, 0.0, 0.0, -0.5, 1.0, math.nan]),
+                  st.sampled_from(H_VALUES)),
         st.tuples(st.just("steps"), st.integers(1, 30), st.sampled_from([1e-3, 2e-3, 5e-4])),
         st.just(("get_all",)), st.just(("get_all",)),
         st.tuples(st.just("get"), st.sampled_from(["Real", "Integer", "Boolean"]),

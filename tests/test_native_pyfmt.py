@@ -11,7 +11,6 @@ import random
 import shutil
 import struct
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -171,7 +170,8 @@ def _c_state_equals(r, py):
 @pytest.mark.parametrize("seed", [0, 1, 2, 4, 9, 12345, 2 ** 31 - 1])
 def test_random_gauss_draw_for_draw(lib, seed):
     """random.Random(seed): the same generator state after seeding, the same gauss() and random() draws bit
-    for bit over 60000 calls (about 200 regenerations of the MT state), and the same state (Python's getstate) along the way."""
+    for bit over 60000 calls (about 200 regenerations of the MT state), and the same state (Python's
+    getstate) along the way."""
     r = PyRandom()
     lib.pyrandom_seed(ctypes.byref(r), seed)
     py = random.Random(seed)
@@ -194,7 +194,7 @@ def test_random_state_save_restore_mid_stream(lib, seed):
     r = PyRandom()
     lib.pyrandom_seed(ctypes.byref(r), seed)
     py = random.Random(seed)
-    for i in range(5001):  # odd: the second value of a pair is cached now
+    for _ in range(5001):  # odd: the second value of a pair is cached now
         py.gauss(0.0, 1.0)
         lib.pyrandom_gauss(ctypes.byref(r), 0.0, 1.0)
     assert r.has_gauss == 1

@@ -134,7 +134,8 @@ extension, displacements up positive, SI units.</p>
 <p><code>sources/</code> holds every file needed; <code>sources/buildDescription.xml</code> lists the files
 to compile. With FMPy: <code>fmpy compile {html.escape(iface.name)}.fmu</code>. By hand (the FMI
 {fmi_version}.0 headers on the include path):
-<code>cc -std=c99 -O2 -shared -fPIC -ffp-contract=off -Isources {' '.join('sources/' + f for f in source_files(fmi_version))}
+<code>cc -std=c99 -O2 -shared -fPIC -ffp-contract=off -Isources
+{' '.join('sources/' + f for f in source_files(fmi_version))}
 -o {html.escape(iface.name)}.so -lm</code>. Never compile with <code>-ffast-math</code>: the sources refuse it,
 since reordered floating-point operations would change the results.</p>
 <h2>Variables</h2>

@@ -384,7 +384,7 @@ def fmi3_model_description(iface: Interface, guid: str, generation_tool: str) ->
     attrib["generationTool"] = generation_tool
     root = Element("fmiModelDescription", dict(fmiVersion="3.0", instantiationToken=guid, **attrib))
     cs2 = src.find("CoSimulation")
-    cs = SubElement(root, "CoSimulation", {
+    SubElement(root, "CoSimulation", {
         "modelIdentifier": cs2.get("modelIdentifier"),
         "needsExecutionTool": "false",
         "canBeInstantiatedOnlyOncePerProcess": "false",
