@@ -211,7 +211,7 @@ def call_ops(model: Model):
     every_vr = [v["vr"] for v in model.vars] + [999, 2 ** 32 - 1]
 
     def real_value(vr):
-        v = model.vars[vr] if vr < len(model.vars) else {}
+        v = model.vars[vr] if vr < len(model.vars) and model.vars[vr]["type"] == "Real" else {}
         near = [float(v[k]) for k in ("min", "max", "start") if v.get(k) is not None]
         near += [math.nextafter(x, d) for x in near for d in (-math.inf, math.inf)]
         return st.one_of(st.sampled_from(REAL_SPECIALS + near), st.floats(allow_nan=False, allow_infinity=False),
