@@ -12,6 +12,7 @@ After doStep(t, h) the outputs are the plant at t + h; the accelerations are
 those at t + h with the inputs as held over the step.
 """
 import math
+from operator import attrgetter
 
 from hers_slave import HersSlave
 
@@ -49,17 +50,23 @@ class QuarterCar(HersSlave):
 
     def configure(self):
         self._p = self.values_of(QuarterCarParams)
-        self._tv = [f"fv_vd_{j}" for j in range(1, N_TABLE + 1)]
-        self._tf = [f"fv_F_{j}" for j in range(1, N_TABLE + 1)]
+        self._get_vs = attrgetter(*(f"fv_vd_{j}" for j in range(1, N_TABLE + 1)))
+        self._get_fs = attrgetter(*(f"fv_F_{j}" for j in range(1, N_TABLE + 1)))
+        self._vs_checked, self._vs_used = None, False  # the last velocities that passed the check
 
     def _table(self):
-        """The damper table if its velocities are set and increasing, else None."""
-        vs = [getattr(self, n) for n in self._tv]
-        if not any(vs):
-            return None
-        if any(b <= a for a, b in zip(vs, vs[1:])):
-            raise ValueError(f"fv_vd_1..fv_vd_{N_TABLE} must be increasing but were {vs!r} (m/s)")
-        return vs, [getattr(self, n) for n in self._tf]
+        """The damper table if its velocities are set and increasing, else None.
+
+        The velocities are the same at every step for a given damper, so they
+        are checked only when they change; the forces are read every step.
+        """
+        vs = self._get_vs(self)
+        if vs != self._vs_checked:
+            used = any(vs)
+            if used and any(b <= a for a, b in zip(vs, vs[1:])):
+                raise ValueError(f"fv_vd_1..fv_vd_{N_TABLE} must be increasing but were {list(vs)!r} (m/s)")
+            self._vs_checked, self._vs_used = vs, used
+        return (vs, self._get_fs(self)) if self._vs_used else None
 
     def _force(self):
         table = self._table()
