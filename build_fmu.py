@@ -1,7 +1,12 @@
 """Build the hers-fmu FMUs and the SSP system.
 
-    python build_fmu.py                      # fmus/HersController.fmu, QuarterCar.fmu, Road.fmu, HersSystem.ssp
+    python build_fmu.py                      # fmus/HersController.fmu, QuarterCar.fmu, Road.fmu,
+                                             # HersSystem.ssp and HersSystemPlain.ssp
     python build_fmu.py --out DIR Road       # only the named FMUs, into DIR
+
+HersSystem.ssp connects every signal of docs/interface.md (the implicit coupling and the measured
+signals too); HersSystemPlain.ssp only the minimal contract, for swapping a vendor block into a
+third-party master by one `source` attribute.
 
 Prints each file it wrote; on failure prints one line naming the file and exits 1.
 """
@@ -15,12 +20,16 @@ sys.path.insert(0, str(ROOT))
 from fmus.build import MODELS, BuildError, build  # noqa: E402
 
 
-def main(argv=None):
+def parser():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("names", nargs="*", metavar="NAME", help=f"FMUs to build (default: all of {', '.join(MODELS)})")
     ap.add_argument("--out", default=str(ROOT / "fmus"), help="output folder (default: fmus/)")
     ap.add_argument("--no-guard", action="store_true", help="skip the native guard (debugging only)")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
     unknown = [n for n in args.names if n not in MODELS]
     if unknown:
         print(f"build_fmu.py: unknown FMU {unknown[0]!r}; choose from {', '.join(MODELS)}", file=sys.stderr)
@@ -31,9 +40,11 @@ def main(argv=None):
             path = build(name, out, guard=not args.no_guard)
             print(f"built {path} ({path.stat().st_size / 1024:.0f} kB)")
         if all((out / f"{n}.fmu").exists() for n in MODELS):
+            from cosim.contract import write_minimal_ssp
             from cosim.ssp import write_system_ssp
-            ssp = write_system_ssp(out / "HersSystem.ssp", {n: out / f"{n}.fmu" for n in MODELS})
-            print(f"built {ssp} ({ssp.stat().st_size / 1024:.0f} kB)")
+            fmus = {n: out / f"{n}.fmu" for n in MODELS}
+            for ssp in (write_system_ssp(out / "HersSystem.ssp", fmus), write_minimal_ssp(out / "HersSystemPlain.ssp", fmus)):
+                print(f"built {ssp} ({ssp.stat().st_size / 1024:.0f} kB)")
     except BuildError as e:
         print(f"build_fmu.py: {e}", file=sys.stderr)
         return 1

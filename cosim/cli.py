@@ -31,7 +31,8 @@ def _parser():
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     common = _Parser(add_help=False)
     common.add_argument("--out", default="results", help="results folder (default: results/)")
-    common.add_argument("--fmus", default=None, help="folder holding HersSystem.ssp (default: the scenario's)")
+    common.add_argument("--fmus", default=None, help="folder holding the system file (default: the first of: "
+                                                     "next to the scenario, ./fmus/, the project's fmus/)")
     r = sub.add_parser("run", parents=[common], help="run one controller variant of a scenario")
     r.add_argument("scenario", nargs="?")
     r.add_argument("--from-sweep", nargs=2, metavar=("TABLE", "ROW"), default=None,
@@ -70,10 +71,15 @@ def _parser():
 
 def main(argv=None):
     args = _parser().parse_args(argv)
+    import warnings
+
+    from .contract import CouplingWarning
     from .master import CosimError
     from .scenario import ScenarioError
     try:
-        return _COMMANDS[args.command](args)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", CouplingWarning)  # _note prints it, once per command
+            return _COMMANDS[args.command](args)
     except CosimError as e:
         print(f"hers-cosim: {_one_line(e)}", file=sys.stderr)
         from .master import LOAD
@@ -88,14 +94,26 @@ def _one_line(msg):
     return " ".join(str(msg).split())
 
 
+def _note(sc, variants=()):
+    """Print, once, which optional connections a swapped block made the run drop (cosim.contract).
+
+    The variants are checked first, so that a refused law ends in its one error line alone.
+    """
+    for v in variants:
+        sc.check_variant(v)
+    if sc.coupling is not None and sc.coupling.dropped:
+        print(f"note: {sc.name}: {sc.coupling.message()}")
+
+
 def _run(args):
-    from .run import run_variant
+    from .run import default_variant, run_variant
     from .scenario import load_scenario
     if args.from_sweep is not None:
         return _run_from_sweep(args)
     if args.scenario is None:
         raise ValueError("run: give a SCENARIO or --from-sweep TABLE ROW")
     sc = load_scenario(args.scenario, fmu_dir=args.fmus)
+    _note(sc, [args.controller if args.controller is not None else default_variant(sc)])
     out = run_variant(sc, args.controller, out_dir=args.out, plots=not args.no_plots, algorithm=args.algorithm,
                       step=args.step, stop_time=args.stop_time)
     steps = len(out.result.time) - 1
@@ -143,8 +161,10 @@ def _run_from_sweep(args):
 
 
 def _sweep(args):
+    from .scenario import load_scenario
     from .sweep import load_sweep, run_sweep
     sw = load_sweep(args.sweep, fmu_dir=args.fmus)
+    _note(load_scenario(sw.scenario, fmu_dir=args.fmus))
     res = run_sweep(sw, out_dir=args.out, workers=args.workers, dask=args.dask, scheduler=args.scheduler,
                     limit=args.limit, progress=not args.no_progress, plot=args.plot)
     rate = f" ({res.ran / res.wall_s * 60:.1f} runs/min)" if res.ran and res.wall_s > 0 else ""
@@ -169,6 +189,7 @@ def _compare(args):
     from .run import compare
     from .scenario import load_scenario
     sc = load_scenario(args.scenario, fmu_dir=args.fmus)
+    _note(sc, sc.compare)
     compare(sc, out_dir=args.out, plots=not args.no_plots, progress=True)
     table = Path(args.out) / f"{sc.name}_compare.md"
     print(table.read_text())

@@ -28,6 +28,7 @@ import math
 import os
 import shutil
 import tempfile
+import warnings
 import weakref
 from pathlib import Path
 
@@ -36,6 +37,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy.fmi2 import calloc, free  # fmpy's allocator shims
+
+from .contract import CouplingWarning, couple
 
 __all__ = ["CosimError", "FmuCache", "Master", "Result", "ALGORITHMS", "STATUS", "make_callbacks",
            "repair_fmpy_logger", "replay", "defuse_pythonfmu_exit"]
@@ -388,6 +391,7 @@ class Master:
         self.cache = cache or FmuCache()
         self.messages = {}
         self.stream, self.block = stream, int(block)
+        self.coupling = None  # cosim.contract.Coupling of the last run: the connections used and those dropped
 
     def run(self):
         """Run to the end and return a `Result`.
@@ -397,16 +401,23 @@ class Master:
         CosimError
             When an FMU call fails; ``error.result`` holds the rows up to the
             last completed communication point.
+        cosim.contract.ContractError
+            Before any FMU is instantiated: a block lacks a connector of the
+            minimal contract, or a law needs a measured signal that is not
+            connected.  Optional connections a block lacks are dropped with a
+            `CouplingWarning` (see `coupling`).
         """
-        units = {}
+        units, loaded = {}, {}
         repair_fmpy_logger()  # a simulate_fmu call before this run may have left fmpy's proxy dangling
         try:
             for name in self.system.order():
                 path = self.system.components[name]
                 try:
-                    md, unzipdir = self.cache.get(path)
+                    loaded[name] = self.cache.get(path)
                 except Exception as e:  # missing, truncated or not an FMU: name the block and the file
                     raise CosimError(name, LOAD, self.t0, 3, [f"cannot read FMU {path}: {e}"]) from e
+            self._couple({name: md for name, (md, _) in loaded.items()})
+            for name, (md, unzipdir) in loaded.items():
                 units[name] = _Unit(name, md, unzipdir, self.messages.setdefault(name, []))
             return self._run(units)
         finally:
@@ -423,9 +434,21 @@ class Master:
             if self._own_cache:
                 self.cache.close()
 
+    def _couple(self, mds):
+        """Check the system against the FMU contract before anything is instantiated (cosim.contract).
+
+        Drops the optional connections a block lacks (a CouplingWarning names
+        them; `self.coupling` keeps them as data) and raises ContractError for a
+        missing connector of the minimal contract or a law without its signal.
+        """
+        self.coupling = couple(self.system, {n: {v.name: v for v in md.modelVariables} for n, md in mds.items()})
+        self.coupling.check_laws(self.values)
+        if self.coupling.dropped:
+            warnings.warn(f"{self.system.name}: {self.coupling.message()}", CouplingWarning, stacklevel=3)
+
     def _wire(self, units):
         inputs = {n: [] for n in units}
-        for c in self.system.connections:
+        for c in self.coupling.connections:
             if c.start not in units or c.end not in units:
                 raise KeyError(f"connection {c.start}.{c.start_connector} -> {c.end}.{c.end_connector}: "
                                f"unknown component")

@@ -13,7 +13,7 @@ from .master import CosimError, Master
 from .results import write_csv, write_json
 from .ssp import System
 
-__all__ = ["RunOutput", "run_variant", "compare", "metrics_of", "system_of"]
+__all__ = ["RunOutput", "run_variant", "compare", "metrics_of", "system_of", "default_variant"]
 
 #: Result column -> metric input name.
 METRIC_COLUMNS = {"QuarterCar.z2ddot": "z2ddot", "QuarterCar.fd": "fd", "QuarterCar.F_tire": "F_tire",
@@ -40,6 +40,11 @@ def system_of(sc):
                   base.base_dir, base._tmp)
 
 
+def default_variant(sc):
+    """The variant a run takes when none is named: the first of `compare`, else the first defined."""
+    return sc.compare[0] if sc.compare else next(iter(sc.controllers), None)
+
+
 def metrics_of(sc, result, values):
     """Metrics of a result (see hers_fmu.metrics.summary), masses from the run's values or defaults."""
     cols = {"time": result.time}
@@ -63,8 +68,10 @@ def run_variant(sc, variant=None, out_dir=None, cache=None, plots=True, algorith
     CosimError
         An FMU failed; the partial CSV and a JSON naming the failure are
         written first when `out_dir` is given.
+    cosim.contract.ContractError
+        Before the run: the variant's law needs a signal the system lacks.
     """
-    variant = variant if variant is not None else (sc.compare[0] if sc.compare else next(iter(sc.controllers), None))
+    variant = variant if variant is not None else default_variant(sc)
     values = sc.variant_values(variant)
     for comp, vals in (extra_values or {}).items():
         values.setdefault(comp, {}).update(vals)
@@ -104,8 +111,15 @@ def compare(sc, out_dir=None, variants=None, cache=None, plots=True, progress=Fa
     Returns
     -------
     list of RunOutput
+
+    Raises
+    ------
+    cosim.contract.ContractError
+        Before any run: a variant's law needs a signal the system lacks.
     """
     variants = variants or sc.compare
+    for v in variants:  # refuse a law without its measured signal before the first run, not after some
+        sc.check_variant(v)
     runs = []
     it = variants
     if progress:

@@ -87,7 +87,7 @@ def _connector_kinds(connections):
     return kinds
 
 
-def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=10.0):
+def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=10.0, outputs=None):
     """Write an SSP 1.0 archive holding SystemStructure.ssd and the given FMUs.
 
     Parameters
@@ -98,6 +98,11 @@ def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=
         Component name -> FMU file; stored as resources/<file name>.
     connections : list of Connection
         Default `IMPLICIT_CONNECTIONS`.
+    outputs : dict of str -> list of str, or None
+        Component -> unconnected outputs to declare as connectors.  None
+        declares every Real output of each FMU (masters such as
+        fmpy.simulate_ssp record connectors only); a dict declares only these
+        besides the connected ones (cosim.contract.write_minimal_ssp).
     """
     path = Path(path)
     connections = IMPLICIT_CONNECTIONS if connections is None else connections
@@ -110,9 +115,12 @@ def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=
     from fmpy import read_model_description
     for comp, fmu in fmus.items():
         # declare every Real output, connected or not: masters such as fmpy.simulate_ssp record connectors only
-        for v in read_model_description(str(fmu)).modelVariables:
-            if v.causality == "output" and v.type == "Real":
-                kinds.setdefault(comp, {}).setdefault(v.name, "output")
+        real_out = [v.name for v in read_model_description(str(fmu)).modelVariables
+                    if v.causality == "output" and v.type == "Real"]
+        for v in (real_out if outputs is None else outputs.get(comp, ())):
+            if v not in real_out:
+                raise ValueError(f"outputs: {comp} ({Path(fmu).name}) has no Real output {v!r}")
+            kinds.setdefault(comp, {}).setdefault(v, "output")
         el = ET.SubElement(elements, f"{{{SSD_NS}}}Component", name=comp, type="application/x-fmu-sharedlibrary",
                            source=f"resources/{Path(fmu).name}")
         conns = ET.SubElement(el, f"{{{SSD_NS}}}Connectors")

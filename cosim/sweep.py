@@ -59,11 +59,13 @@ import random as _random
 import sys
 import tempfile
 import time as _time
+import warnings
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 
+from .contract import ContractError, CouplingWarning
 from .scenario import SECTIONS, ScenarioError, load_scenario, read_toml
 
 __all__ = ["Sweep", "SweepError", "SweepResult", "ROAD_CLASSES", "load_sweep", "run_sweep", "run_task",
@@ -293,6 +295,11 @@ def load_sweep(path, fmu_dir=None):
                                                   f"defined: {', '.join(sc.controllers)}")
     if len(set(controllers)) != len(controllers):
         raise _err(path, "sweep.controllers", f"lists a controller twice: {controllers!r}")
+    for c in controllers:  # a law without its measured signal is refused here, not in every row
+        try:
+            sc.check_variant(c)
+        except ContractError as e:
+            raise _err(path, "sweep.controllers", f"{c!r}: {e}") from None
 
     if "seeds" in sw:
         if "realisations" in sw or "first_seed" in sw:
@@ -515,7 +522,9 @@ def run_task(task):
     t0 = _time.perf_counter()
     try:
         sc = load_scenario(task["scenario"], fmu_dir=task["fmu_dir"], overrides=task["overrides"])
-        out = run_variant(_pin_components(sc), task["controller"], cache=_worker_cache(), plots=False)
+        with warnings.catch_warnings():  # dropped optional connections: the CLI prints that once, not per worker
+            warnings.simplefilter("ignore", CouplingWarning)
+            out = run_variant(_pin_components(sc), task["controller"], cache=_worker_cache(), plots=False)
         row.update(status="ok", error="")
         row.update(out.metrics)
         row["wall_s"] = out.wall_s
