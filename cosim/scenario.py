@@ -371,7 +371,7 @@ class _Models:
         return self.cache[comp]
 
 
-def _validate_table(p, key, table, md, comp):
+def _validate_table(p, key, table, md):
     """Values of one component's table, each checked against its model description; the valid ones."""
     out = {}
     for k, v in table.items():
@@ -396,7 +396,7 @@ def _validate_values(table, components, mds, p):
             continue
         md = mds(comp)
         if md is not None:
-            values.setdefault(comp, {}).update(_validate_table(p, key, sub, md, comp))
+            values.setdefault(comp, {}).update(_validate_table(p, key, sub, md))
     return values
 
 
@@ -409,7 +409,7 @@ def _validate_controllers(table, mds, p):
             continue
         md = mds("HersController")
         if md is not None:
-            controllers[name] = _validate_table(p, f"controllers.{name}", sub, md, "HersController")
+            controllers[name] = _validate_table(p, f"controllers.{name}", sub, md)
     return controllers
 
 
