@@ -311,8 +311,9 @@ def _find_system(path, system, fmu_dir, p):
                 p.add("scenario.system", str(e))
                 p.raise_if_any()
     looked = ", ".join(f"{c} ({why})" for c, why in candidates)
+    hint = "run `python build_fmu.py`" + (" or pass --fmus DIR" if fmu_dir is None else "")
     p.add("scenario.system", f"system file {Path(system).name if system else DEFAULT_SYSTEM} not found; looked in "
-                             f"{looked}; run `python build_fmu.py` or pass --fmus DIR")
+                             f"{looked}; {hint}")
     if len(p.items) > 1:
         p.raise_if_any()
     return None, None
