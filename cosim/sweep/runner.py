@@ -5,10 +5,12 @@ import os
 import sys
 import tempfile
 import time as _time
+import warnings
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..contract import CouplingWarning
 from ..scenario import ScenarioError, load_scenario
 from .plots import plot_sweep
 from .spec import Sweep
@@ -91,7 +93,9 @@ def run_task(task):
     t0 = _time.perf_counter()
     try:
         sc = load_scenario(task["scenario"], fmu_dir=task["fmu_dir"], overrides=task["overrides"])
-        out = run_variant(pin_components(sc), task["controller"], cache=worker_cache(), plots=False)
+        with warnings.catch_warnings():  # dropped optional connections: the CLI prints that once, not per worker
+            warnings.simplefilter("ignore", CouplingWarning)
+            out = run_variant(pin_components(sc), task["controller"], cache=worker_cache(), plots=False)
         row.update(status="ok", error="")
         row.update(out.metrics)
         row["wall_s"] = out.wall_s

@@ -8,6 +8,7 @@ import hashlib
 import math
 from pathlib import Path
 
+from ..contract import ContractError
 from ..scenario import SECTIONS, ScenarioError, load_scenario, read_toml
 from .spec import ROAD_CLASSES, Sweep, SweepError, overrides_of
 
@@ -151,6 +152,11 @@ def _check_controllers(path, sw, sc, base):
                                                   f"defined: {', '.join(sc.controllers)}")
     if len(set(controllers)) != len(controllers):
         raise _err(path, "sweep.controllers", f"lists a controller twice: {controllers!r}")
+    for c in controllers:  # a law without its measured signal is refused here, not in every row
+        try:
+            sc.check_variant(c)
+        except ContractError as e:
+            raise _err(path, "sweep.controllers", f"{c!r}: {e}") from None
     return controllers
 
 
