@@ -21,6 +21,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .errors import CosimInputError
 from .ssp import IMPLICIT_CONNECTIONS, MEASURED_CONNECTIONS, PLAIN_CONNECTIONS, write_system_ssp
 
 __all__ = ["MINIMAL_CONTRACT", "OPTIONAL", "IMPLICIT", "MEASURED", "LAW_NEEDS", "LAW_PARAMETER", "ContractError",
@@ -49,7 +50,7 @@ LAW_PARAMETER = "controller"
 LAW_NEEDS = {"add": ("z2ddot",), "sh_add": ("z2ddot",), "lqr": ("F_tire",)}
 
 
-class ContractError(ValueError):
+class ContractError(CosimInputError):
     """A system does not meet the contract, or a law needs a signal it lacks.
 
     ``problems`` holds (component, message) pairs; the message joins them with "; ".
@@ -147,13 +148,17 @@ class Coupling:
         by_id = {v: k for k, v in enum_values(var).items()}
         return by_id.get(int(value))
 
-    def check_laws(self, values=None):
-        """Raise ContractError if a block's law reads an input that no kept connection feeds."""
+    def check_laws(self, values=None, fed=()):
+        """Raise ContractError if a block's law reads an input that no kept connection feeds.
+
+        `fed` holds (component, input) pairs fed otherwise (an input table).
+        """
         problems = []
         for comp, _ in self._law_parameters():
             law = self.law_of(comp, values)
             for signal in LAW_NEEDS.get(law, ()):
-                if any(c.end == comp and c.end_connector == signal for c in self.connections):
+                if (comp, signal) in fed or any(c.end == comp and c.end_connector == signal
+                                                 for c in self.connections):
                     continue
                 drop = next((d for d in self.dropped
                              if d.connection.end == comp and d.connection.end_connector == signal), None)

@@ -50,9 +50,9 @@ def test_the_shared_constants_are_data_only():
 
 def test_only_the_repair_registers_fmpys_global_logger_proxy():
     """fmpy.logging.addLoggerProxy keeps one process-global callback that dangles once freed."""
-    for path in list(ROOT.glob("cosim/*.py")) + list(ROOT.glob("tests/*.py")) + list(ROOT.glob("benchmarks/*.py")):
+    for path in list(ROOT.glob("cosim/**/*.py")) + list(ROOT.glob("tests/*.py")) + list(ROOT.glob("benchmarks/*.py")):
         if path.name == "test_hygiene.py":
             continue
         text = path.read_text()
         if "addLoggerProxy(" in text:
-            assert path.name == "master.py" and text.count("addLoggerProxy(") == 1, path
+            assert path.name == "workarounds.py" and text.count("addLoggerProxy(") == 1, path
