@@ -17,6 +17,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from .errors import CosimInputError, MissingFileError
+
 __all__ = ["main"]
 
 
@@ -74,19 +76,17 @@ def main(argv=None):
     import warnings
 
     from .contract import CouplingWarning
-    from .master import CosimError
-    from .scenario import ScenarioError
+    from .errors import CosimInputError
+    from .fmu import LOAD, CosimError
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", CouplingWarning)  # _note prints it, once per command
             return _COMMANDS[args.command](args)
     except CosimError as e:
         print(f"hers-cosim: {_one_line(e)}", file=sys.stderr)
-        from .master import LOAD
         return 2 if e.function == LOAD else 1  # an unreadable FMU file is bad input
-    except (ScenarioError, FileNotFoundError, KeyError, ValueError) as e:
-        msg = e.args[0] if isinstance(e, KeyError) and e.args else e
-        print(f"hers-cosim: {_one_line(msg)}", file=sys.stderr)
+    except CosimInputError as e:  # only the user-error family: anything else is a bug and shows its traceback
+        print(f"hers-cosim: {_one_line(e)}", file=sys.stderr)
         return 2
 
 
@@ -111,7 +111,7 @@ def _run(args):
     if args.from_sweep is not None:
         return _run_from_sweep(args)
     if args.scenario is None:
-        raise ValueError("run: give a SCENARIO or --from-sweep TABLE ROW")
+        raise CosimInputError("run: give a SCENARIO or --from-sweep TABLE ROW")
     sc = load_scenario(args.scenario, fmu_dir=args.fmus)
     _note(sc, [args.controller if args.controller is not None else default_variant(sc)])
     out = run_variant(sc, args.controller, out_dir=args.out, plots=not args.no_plots, algorithm=args.algorithm,
@@ -134,7 +134,7 @@ def _run_from_sweep(args):
                             ("--algorithm", args.algorithm), ("--step", args.step),
                             ("--stop-time", args.stop_time)) if v is not None]
     if given:
-        raise ValueError(f"run --from-sweep: {', '.join(given)} cannot be combined with it "
+        raise CosimInputError(f"run --from-sweep: {', '.join(given)} cannot be combined with it "
                          f"(the row sets every input)")
     table, row = args.from_sweep
     r, out = rerun_row(table, row, fmu_dir=args.fmus, out_dir=args.out, plots=not args.no_plots)
@@ -216,11 +216,11 @@ def _info(args):
     from fmpy import read_model_description
     path = Path(args.fmu)
     if not path.exists():
-        raise FileNotFoundError(f"FMU {path} does not exist; run `python build_fmu.py`")
+        raise MissingFileError(f"FMU {path} does not exist; run `python build_fmu.py`")
     try:
         md = read_model_description(str(path))
     except Exception as e:
-        raise ValueError(f"{path} is not a valid FMU: {e}") from None
+        raise CosimInputError(f"{path} is not a valid FMU: {e}") from None
     de = md.defaultExperiment
     print(f"{md.modelName} (FMI {md.fmiVersion}, {md.generationTool}), {path.stat().st_size / 1024:.0f} kB")
     print(md.description or "")

@@ -12,6 +12,8 @@ from xml.etree import ElementTree as ET
 
 from hers_fmu.constants import N_TABLE
 
+from .errors import CosimInputError, MissingFileError
+
 __all__ = ["System", "Connection", "PLAIN_CONNECTIONS", "IMPLICIT_CONNECTIONS", "MEASURED_CONNECTIONS", "write_system_ssp", "read_ssp",
            "SSD_NS", "SSC_NS"]
 
@@ -122,7 +124,7 @@ def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=
                     if v.causality == "output" and v.type == "Real"]
         for v in (real_out if outputs is None else outputs.get(comp, ())):
             if v not in real_out:
-                raise ValueError(f"outputs: {comp} ({Path(fmu).name}) has no Real output {v!r}")
+                raise CosimInputError(f"outputs: {comp} ({Path(fmu).name}) has no Real output {v!r}")
             kinds.setdefault(comp, {}).setdefault(v, "output")
         el = ET.SubElement(elements, f"{{{SSD_NS}}}Component", name=comp, type="application/x-fmu-sharedlibrary",
                            source=f"resources/{Path(fmu).name}")
@@ -149,12 +151,12 @@ def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=
 def read_ssp(path):
     """Read an .ssp archive (extracted to a temporary folder) or a bare .ssd file.
 
-    Component sources are resolved to FMU file paths.  Raises FileNotFoundError
+    Component sources are resolved to FMU file paths.  Raises MissingFileError
     naming the FMU if a source is missing.
     """
     path = Path(path)
     if not path.exists():
-        raise FileNotFoundError(f"system file {path} does not exist; run `python build_fmu.py`")
+        raise MissingFileError(f"system file {path} does not exist; run `python build_fmu.py`")
     tmp = None
     if path.suffix == ".ssp":
         tmp = tempfile.TemporaryDirectory(prefix="hers_ssp_")
@@ -171,7 +173,7 @@ def read_ssp(path):
     for el in system.find("ssd:Elements", ns).findall("ssd:Component", ns):
         src = base / el.get("source")
         if not src.exists():
-            raise FileNotFoundError(f"component {el.get('name')} of {path}: FMU {el.get('source')} not found")
+            raise MissingFileError(f"component {el.get('name')} of {path}: FMU {el.get('source')} not found")
         comps[el.get("name")] = src
     connections = [Connection(c.get("startElement"), c.get("startConnector"), c.get("endElement"),
                               c.get("endConnector"))

@@ -1,6 +1,8 @@
 """Sweep plots: a metric against the swept parameter, one line per controller, over the seeds."""
 from pathlib import Path
 
+from ..errors import CosimInputError
+
 __all__ = ["plot_sweep", "METRICS"]
 
 #: Metric columns drawn by `plot_sweep` by default.
@@ -31,7 +33,7 @@ def plot_sweep(sweep, rows, path, metrics=None):
     metrics = list(metrics or sweep.plot.get("metrics") or [m for m in METRICS if any(m in r for r in ok)])
     metrics = [m for m in metrics if any(_is_num(r.get(m)) for r in ok)]
     if not metrics:
-        raise ValueError(f"sweep {sweep.name}: no metric to plot (no successful run?)")
+        raise CosimInputError(f"sweep {sweep.name}: no metric to plot (no successful run?)")
     facets = [None] if facet is None else sorted({r.get(facet) for r in ok if r.get(facet) is not None},
                                                    key=_sort_key)
     xs_all = sorted({r.get(x) for r in ok if r.get(x) is not None}, key=_sort_key)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..contract import CouplingWarning
+from ..errors import CosimInputError
 from ..scenario import ScenarioError, load_scenario
 from .plots import plot_sweep
 from .spec import Sweep
@@ -136,7 +137,7 @@ def _executor(workers, dask, scheduler):
             try:
                 client, cluster = Client(scheduler, timeout=20), None
             except (OSError, ValueError, TypeError) as e:  # unreachable, or not an address
-                raise ValueError(f"--scheduler {scheduler}: cannot connect ({_one_line(e)})") from None
+                raise CosimInputError(f"--scheduler {scheduler}: cannot connect ({_one_line(e)})") from None
             label = f"Dask scheduler {scheduler}"
         else:  # loopback only; no dashboard, its HTTP server (health routes) on a free loopback port
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
@@ -228,9 +229,9 @@ def run_sweep(sweep, out_dir="results", workers=None, dask=False, scheduler=None
         sweep = load_sweep(sweep)
     workers = (os.cpu_count() or 1) if workers is None else workers
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"--workers must be an integer >= 1 but was {workers!r}")
+        raise CosimInputError(f"--workers must be an integer >= 1 but was {workers!r}")
     if limit is not None and limit < 0:
-        raise ValueError(f"--limit must be >= 0 but was {limit!r}")
+        raise CosimInputError(f"--limit must be >= 0 but was {limit!r}")
     t_start = _time.perf_counter()
     table = table_path(out_dir, sweep.name)
     parts = parts_path(table)
@@ -305,12 +306,12 @@ def find_row(rows, row, table="table"):
     if isinstance(row, int) or (isinstance(row, str) and row.lstrip("-").isdigit()):
         i = int(row)
         if not 0 <= i < len(rows):
-            raise ValueError(f"{table}: row {i} does not exist; the table has rows 0..{len(rows) - 1}")
+            raise CosimInputError(f"{table}: row {i} does not exist; the table has rows 0..{len(rows) - 1}")
         return rows[i]
     for r in rows:
         if r["run_id"] == row:
             return r
-    raise ValueError(f"{table}: no row with run_id {row!r}")
+    raise CosimInputError(f"{table}: no row with run_id {row!r}")
 
 
 def rerun_row(table, row, fmu_dir=None, out_dir=None, plots=False, cache=None):
@@ -324,7 +325,7 @@ def rerun_row(table, row, fmu_dir=None, out_dir=None, plots=False, cache=None):
     r = find_row(read_table(table), row, table)
     for key in ("scenario", "overrides", "controller"):
         if not r.get(key):
-            raise ValueError(f"{table}: column {key!r} is missing; not a sweep table")
+            raise CosimInputError(f"{table}: column {key!r} is missing; not a sweep table")
     fmu_dir = fmu_dir or r.get("fmu_dir") or None
     sc = load_scenario(r["scenario"], fmu_dir=fmu_dir, overrides=json.loads(r["overrides"]))
     return r, run_variant(sc, r["controller"], out_dir=out_dir, plots=plots, cache=cache)

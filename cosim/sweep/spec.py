@@ -9,7 +9,7 @@ from pathlib import Path
 
 from hers_fmu.constants import ISO_8608_GQ
 
-from ..scenario import ScenarioError
+from ..errors import ScenarioError
 
 __all__ = ["Sweep", "SweepError", "ROAD_CLASSES", "overrides_of"]
 

@@ -3,6 +3,8 @@ import json
 import os
 from pathlib import Path
 
+from ..errors import CosimInputError, MissingFileError
+
 __all__ = ["META", "table_path", "write_table", "read_table", "parts_path", "read_parts"]
 
 #: Table columns that are not parameters or metrics.
@@ -84,13 +86,13 @@ def read_table(path):
     """Rows (dicts) of a sweep table (.parquet or .csv)."""
     path = Path(path)
     if not path.exists():
-        raise FileNotFoundError(f"sweep table {path} does not exist")
+        raise MissingFileError(f"sweep table {path} does not exist")
     if path.suffix == ".parquet":
         import pyarrow.parquet as pq
         try:
             return pq.read_table(path).to_pylist()
         except Exception as e:
-            raise ValueError(f"{path}: not a readable Parquet table ({e})") from None
+            raise CosimInputError(f"{path}: not a readable Parquet table ({e})") from None
     import csv
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))

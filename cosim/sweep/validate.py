@@ -9,6 +9,7 @@ import math
 from pathlib import Path
 
 from ..contract import ContractError
+from ..errors import MissingFileError
 from ..scenario import SECTIONS, ScenarioError, load_scenario, read_toml
 from .spec import ROAD_CLASSES, Sweep, SweepError, overrides_of
 
@@ -135,7 +136,7 @@ def _check_sweep_table(path, sw):
 def _base_scenario(path, sw, fmu_dir):
     base = (path.parent / sw["scenario"]).resolve()
     if not base.exists():
-        raise FileNotFoundError(f"{path}: sweep.scenario: scenario file {base} does not exist")
+        raise MissingFileError(f"{path}: sweep.scenario: scenario file {base} does not exist")
     try:
         return base, load_scenario(base, fmu_dir=fmu_dir)
     except ScenarioError as e:

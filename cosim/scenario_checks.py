@@ -1,0 +1,301 @@
+"""The validators of a scenario file: one per TOML table, each adding its problems to a shared list.
+
+`cosim.scenario.load_scenario` drives them, so that a file with several
+problems reports them all at once, each with its key and what is allowed.
+"""
+import math
+from pathlib import Path
+
+from .contract import ContractError, couple, enum_values
+from .errors import ScenarioError
+from .master import ALGORITHMS
+
+#: Scenario table -> component it sets values on.
+SECTIONS = {"road": "Road", "vehicle": "QuarterCar", "controller": "HersController"}
+#: [scenario] key -> (type, what is allowed).
+SCENARIO_KEYS = {
+    "name": (str, "a name for the result files"),
+    "description": (str, "a text"),
+    "stop_time": (float, "the end time, a number > 0 (s)"),
+    "step": (float, "the communication step, a number in (0, stop_time] (s)"),
+    "algorithm": (str, f"one of {', '.join(ALGORITHMS)}"),
+    "system": (str, "an SSP file, relative to the scenario"),
+    "t_metrics_from": (float, "a time in [0, stop_time) (s)"),
+    "outputs": (list, "a list of 'Component.variable' outputs"),
+    "compare": (list, "a list of [controllers.*] names"),
+}
+_REQUIRED = ("stop_time", "step")
+TABLES = set(SECTIONS) | {"scenario", "controllers", "values", "system"}
+#: Where `python build_fmu.py` writes the FMUs and the system files: the last place a scenario's system is looked for.
+PROJECT_FMUS = Path(__file__).resolve().parent.parent / "fmus"
+DEFAULT_SYSTEM = "HersSystem.ssp"
+
+
+def _err(path, key, msg):
+    return ScenarioError.of(path, [(key, msg)])
+
+
+class Problems:
+    """The problems found in one scenario file, as (key, message) pairs, raised together."""
+
+    def __init__(self, path):
+        self.path, self.items = path, []
+
+    def add(self, key, msg):
+        self.items.append((key, msg))
+
+    def check(self, fn, *args):
+        """Call fn; a ScenarioError it raises becomes problems here.  Returns (ok, value)."""
+        try:
+            return True, fn(*args)
+        except ScenarioError as e:
+            self.items += e.problems or [("", str(e))]
+            return False, None
+
+    def raise_if_any(self):
+        if self.items:
+            raise ScenarioError.of(self.path, self.items)
+
+
+def _is(value, want):
+    if want is float:
+        return isinstance(value, (int, float)) and not isinstance(value, bool)
+    return isinstance(value, want)
+
+
+def validate_scenario(table, p):
+    """[scenario]: known keys of the right type, required ones present, ranges.  Returns the valid ones."""
+    out = {}
+    for key, value in table.items():
+        if key not in SCENARIO_KEYS:
+            p.add(f"scenario.{key}", f"unknown key; allowed: {', '.join(sorted(SCENARIO_KEYS))}")
+            continue
+        want, allowed = SCENARIO_KEYS[key]
+        if not _is(value, want):
+            p.add(f"scenario.{key}", f"must be {allowed} but was {value!r}")
+            continue
+        out[key] = float(value) if want is float else value
+    for key in _REQUIRED:
+        if key not in table:
+            p.add(f"scenario.{key}", f"is required: {SCENARIO_KEYS[key][1]}")
+    stop, step = out.get("stop_time"), out.get("step")
+    if stop is not None and not (math.isfinite(stop) and stop > 0):
+        p.add("scenario.stop_time", f"must be > 0 but was {stop!r} (s)")
+        stop = out["stop_time"] = None
+    if step is not None and not (math.isfinite(step) and 0 < step <= (stop if stop is not None else math.inf)):
+        bound = f"(0, stop_time = {stop!r}]" if stop is not None else "(0, stop_time]"
+        p.add("scenario.step", f"must be in {bound} but was {step!r} (s)")
+    if out.get("algorithm", ALGORITHMS[0]) not in ALGORITHMS:
+        p.add("scenario.algorithm", f"must be one of {', '.join(ALGORITHMS)} but was {out['algorithm']!r}")
+    t_from = out.get("t_metrics_from", 0.0)
+    if not (0.0 <= t_from < (stop if stop is not None else math.inf)):
+        p.add("scenario.t_metrics_from", f"must be in [0, stop_time) but was {t_from!r} (s)")
+    for key in ("outputs", "compare"):
+        if key in out and not all(isinstance(x, str) for x in out[key]):
+            p.add(f"scenario.{key}", f"must be {SCENARIO_KEYS[key][1]} but was {out.pop(key)!r}")
+    return out
+
+
+def system_candidates(scenario, system=None, fmu_dir=None):
+    """The places a scenario's system file is looked for, in order, as (path, why) pairs.
+
+    ``--fmus DIR`` (`fmu_dir`) alone if given.  Else, for a relative
+    `system` (default ``../../fmus/HersSystem.ssp``, the repository's
+    layout): relative to the scenario, then the current directory's fmus/,
+    then the project's fmus/ (`PROJECT_FMUS`, where `python build_fmu.py`
+    writes), so that a scenario copied out of the repository still runs.
+    """
+    name = Path(system).name if system else DEFAULT_SYSTEM
+    if fmu_dir is not None:
+        return [(Path(fmu_dir) / name, "--fmus")]
+    rel = Path(system) if system else Path("../../fmus") / DEFAULT_SYSTEM
+    out = [((Path(scenario).parent / rel).resolve(), "relative to the scenario")]
+    if not rel.is_absolute():
+        out += [(Path.cwd() / "fmus" / name, "the current directory's fmus/"), (PROJECT_FMUS / name,
+                                                                                 "the project's fmus/")]
+    seen, unique = set(), []
+    for c, why in out:
+        if c not in seen:
+            seen.add(c)
+            unique.append((c, why))
+    return unique
+
+
+def find_system(path, system, fmu_dir, p):
+    """(path, System) of the first candidate that exists; (None, None) and a problem if none does."""
+    from .ssp import read_ssp
+    candidates = system_candidates(path, system, fmu_dir)
+    for candidate, _ in candidates:
+        if candidate.exists():
+            try:
+                return candidate, read_ssp(candidate)
+            except FileNotFoundError as e:  # an FMU of the SSP is missing
+                p.add("scenario.system", str(e))
+                p.raise_if_any()
+    looked = ", ".join(f"{c} ({why})" for c, why in candidates)
+    hint = "run `python build_fmu.py`" + (" or pass --fmus DIR" if fmu_dir is None else "")
+    p.add("scenario.system", f"system file {Path(system).name if system else DEFAULT_SYSTEM} not found; looked in "
+                             f"{looked}; {hint}")
+    if len(p.items) > 1:
+        p.raise_if_any()
+    return None, None
+
+
+def validate_system(path, table, system, p):
+    """[system]: only `components`, each a known component swapped for an existing FMU file."""
+    components, swapped = dict(system.components), {}
+    for key in table:
+        if key != "components":
+            p.add(f"system.{key}", "unknown key; allowed: components")
+    entries = table.get("components", {})
+    if not isinstance(entries, dict):
+        p.add("system.components", f"must be a table of component = \"FMU file\" but was {entries!r}")
+        entries = {}
+    for comp, fmu in entries.items():
+        key = f"system.components.{comp}"
+        if comp not in components:
+            p.add(key, f"unknown component; allowed: {', '.join(components)}")
+        elif not isinstance(fmu, str):
+            p.add(key, f"must be an FMU file name (relative to the scenario) but was {fmu!r}")
+        else:
+            fmu_path = (path.parent / fmu).resolve()
+            if fmu_path.exists():
+                components[comp] = fmu_path
+                swapped[comp] = key
+            else:
+                p.add(key, f"FMU {fmu_path} does not exist")
+                components.pop(comp)  # nothing more can be checked on it
+    return components, swapped
+
+
+class Models:
+    """Component -> {variable name: ScalarVariable} of its FMU, read once; an unreadable FMU is a problem."""
+
+    def __init__(self, path, components, swapped, p):
+        self.path, self.components, self.swapped, self.p = path, components, swapped, p
+        self.cache, self.failed = {}, set()
+
+    def key_of(self, comp):
+        return self.swapped.get(comp, "scenario.system")
+
+    def __call__(self, comp):
+        if comp in self.failed or comp not in self.components:
+            return None
+        if comp not in self.cache:
+            from fmpy import read_model_description
+            try:
+                md = read_model_description(str(self.components[comp]))
+            except Exception as e:
+                self.failed.add(comp)
+                self.p.add(self.key_of(comp), f"component {comp}: {self.components[comp]} is not a readable FMU "
+                                              f"({' '.join(str(e).split())}); run `python build_fmu.py`")
+                return None
+            self.cache[comp] = {v.name: v for v in md.modelVariables}
+        return self.cache[comp]
+
+
+def validate_table(p, key, table, md):
+    """Values of one component's table, each checked against its model description; the valid ones."""
+    out = {}
+    for k, v in table.items():
+        ok, value = p.check(_check_value, p.path, f"{key}.{k}", md, k, v)
+        if ok:
+            out[k] = value
+    return out
+
+
+def validate_values(table, components, mds, p):
+    """[road], [vehicle], [controller] and [values.COMPONENT]: values of the components' variables."""
+    values = {}
+    tables = [(section, SECTIONS[section], table[section]) for section in SECTIONS if section in table]
+    for comp, sub in table.get("values", {}).items():
+        if isinstance(sub, dict):
+            tables.append((f"values.{comp}", comp, sub))
+        else:
+            p.add(f"values.{comp}", f"must be a table but was {sub!r}")
+    for key, comp, sub in tables:
+        if comp not in components:
+            p.add(key, f"component {comp!r} is not in the system; components: {', '.join(components)}")
+            continue
+        md = mds(comp)
+        if md is not None:
+            values.setdefault(comp, {}).update(validate_table(p, key, sub, md))
+    return values
+
+
+def validate_controllers(table, mds, p):
+    """[controllers.NAME]: one table of HersController values per variant."""
+    controllers = {}
+    for name, sub in table.items():
+        if not isinstance(sub, dict):
+            p.add(f"controllers.{name}", f"must be a table but was {sub!r}")
+            continue
+        md = mds("HersController")
+        if md is not None:
+            controllers[name] = validate_table(p, f"controllers.{name}", sub, md)
+    return controllers
+
+
+def validate_outputs(outputs, mds, p):
+    for o in outputs:
+        comp, _, var = o.partition(".")
+        md = mds(comp) if comp in mds.components else None
+        if comp not in mds.components:
+            p.add("scenario.outputs", f"{o!r}: no component {comp!r}; components: {', '.join(mds.components)}")
+        elif md is not None and (var not in md or md[var].causality != "output"):
+            allowed = ", ".join(n for n, v in md.items() if v.causality == "output")
+            p.add("scenario.outputs", f"{o!r}: {comp} has no output {var!r}; outputs: {allowed}")
+    return list(outputs)
+
+
+def validate_coupling(system, components, swapped, mds, p):
+    """The system with its swaps against the FMU contract (cosim.contract.couple)."""
+    from .ssp import System
+    variables = {c: mds(c) for c in components}
+    if any(v is None for v in variables.values()) or set(components) != set(system.components):
+        return None  # a problem is already reported
+    try:
+        return couple(System(system.name, components, system.connections), variables)
+    except ContractError as e:
+        for comp, msg in e.problems:
+            p.add(swapped.get(comp, "scenario.system"), msg)
+        return None
+
+
+def _check_value(path, key, md, name, value):
+    if name not in md:
+        close = ", ".join(sorted(n for n, v in md.items() if v.causality in ("parameter", "input")))
+        raise _err(path, key, f"unknown variable; allowed: {close}")
+    var = md[name]
+    if var.causality not in ("parameter", "input"):
+        raise _err(path, key, f"is an {var.causality}, not a parameter or input")
+    if var.type == "Real":
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise _err(path, key, f"must be a number ({var.unit}) but was {value!r}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise _err(path, key, f"must be finite but was {value!r}")
+        lo = float(var.min) if var.min is not None else -math.inf
+        hi = float(var.max) if var.max is not None else math.inf
+        if not lo <= value <= hi:
+            raise _err(path, key, f"must be in [{lo!r}, {hi!r}] {var.unit or ''} but was {value!r}".replace("  ", " "))
+        return value
+    if var.type == "Integer":
+        names = enum_values(var)
+        if isinstance(value, str):
+            if value not in names:
+                raise _err(path, key, f"must be one of {', '.join(f'{n!r}' for n in names)} but was {value!r}")
+            return names[value]
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise _err(path, key, f"must be an integer but was {value!r}")
+        lo = int(var.min) if var.min is not None else -2 ** 31
+        hi = int(var.max) if var.max is not None else 2 ** 31 - 1
+        if not lo <= value <= hi or (names and value not in names.values()):
+            allowed = ", ".join(f"{v} = {n}" for n, v in names.items()) if names else f"[{lo}, {hi}]"
+            raise _err(path, key, f"must be one of {allowed} but was {value!r}")
+        return value
+    if var.type == "Boolean":
+        if not isinstance(value, bool):
+            raise _err(path, key, f"must be true or false but was {value!r}")
+        return value
+    return str(value)
