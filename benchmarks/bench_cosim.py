@@ -1,4 +1,4 @@
-"""Step cost and coupling error of the co-simulation, side by side (issue 6, issue 9).
+"""Step cost and coupling error of the co-simulation, side by side (docs/performance.md).
 
     python benchmarks/bench_cosim.py [--json PATH] [--seconds 20] [--quick] [--skip-accuracy] [--plot PNG]
 
@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
+sys.path.insert(0, str(ROOT))
 
 VALUES = {"Road": {"profile": 2, "Gq": 256e-6, "v0": 20.0, "seed": 1}, "HersController": {"controller": 1}}
 LAWS = {"passive": 0, "npc": 1, "skyhook": 2}
@@ -205,7 +205,7 @@ def main(argv=None):
     with tempfile.TemporaryDirectory(prefix="bench_cosim_") as tmp:
         ssp = build(tmp)
         from cosim.master import FmuCache
-        import masters
+        from tests.support import masters
         masters.defuse_pythonfmu_exit()
         cache = FmuCache()
         us = {}

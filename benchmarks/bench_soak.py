@@ -1,4 +1,4 @@
-"""Soak run (issue 10): long runs and many instantiate/free cycles; memory, handles, temp folders, time grid.
+"""Soak run (docs/robustness.md): long runs and many instantiate/free cycles; memory, handles, temp folders, time grid.
 
     python benchmarks/bench_soak.py [--hours 1.0] [--cycles 1000] [--step 0.001] [--skip-ecos] [--json PATH]
 

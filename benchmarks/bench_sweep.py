@@ -1,4 +1,4 @@
-"""Sweep throughput (issue 7): 1 vs 2 workers, process pool vs Dask, and FMU reset vs re-instantiation.
+"""Sweep throughput (docs/sweeps.md): 1 vs 2 workers, process pool vs Dask, and FMU reset vs re-instantiation.
 
     python benchmarks/bench_sweep.py [--runs 40] [--stop-time 10] [--repeat 1] [--skip-reset]
 

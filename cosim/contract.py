@@ -45,7 +45,7 @@ OPTIONAL = {**{c: IMPLICIT for c in IMPLICIT_CONNECTIONS if c not in PLAIN_CONNE
 #: ("0 = passive, 1 = npc, ...").
 LAW_PARAMETER = "controller"
 #: Law -> the inputs it reads beyond the minimal contract's fd, vd, z2dot, z1dot.  Kept as data here
-#: (cosim does not import the control code); tests/test_contract.py checks it against
+#: (cosim does not import the control code); tests/cosim/test_contract.py checks it against
 #: hers_fmu.control.NEEDS and the FMU's inputs.
 LAW_NEEDS = {"add": ("z2ddot",), "sh_add": ("z2ddot",), "lqr": ("F_tire",)}
 

@@ -60,14 +60,14 @@ def _conn(spec):
     return Connection(s, sc, e, ec)
 
 
-#: The contract of issue 4: F only from the controller.
+#: The minimal contract (docs/interface.md): F only from the controller.
 PLAIN_CONNECTIONS = [_conn(s) for s in (
     "Road.q -> QuarterCar.q",
     "QuarterCar.fd -> HersController.fd", "QuarterCar.vd -> HersController.vd",
     "QuarterCar.z2dot -> HersController.z2dot", "QuarterCar.z1dot -> HersController.z1dot",
     "HersController.F -> QuarterCar.F",
 )]
-#: Plus the optional signals of the implicit coupling (issue 9): the damper's force-velocity table
+#: Plus the optional signals of the implicit coupling (docs/performance.md): the damper's force-velocity table
 #: for the held current (17 points), its tangent, and the road ramp.
 IMPLICIT_CONNECTIONS = PLAIN_CONNECTIONS + [_conn(s) for s in (
     "Road.qdot -> QuarterCar.qdot",
@@ -76,7 +76,7 @@ IMPLICIT_CONNECTIONS = PLAIN_CONNECTIONS + [_conn(s) for s in (
    for k in ("vd", "F")]
 
 
-#: The measured signals of the acceleration- and tyre-driven laws (issue 8): add and sh_add read z2ddot, lqr
+#: The measured signals of the acceleration- and tyre-driven laws (docs/controllers.md): add and sh_add read z2ddot, lqr
 #: reads F_tire.  Part of the default system; not of PLAIN_CONNECTIONS, whose plant may be a vendor FMU.
 MEASURED_CONNECTIONS = [_conn(s) for s in (
     "QuarterCar.z2ddot -> HersController.z2ddot", "QuarterCar.F_tire -> HersController.F_tire",

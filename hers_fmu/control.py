@@ -71,13 +71,13 @@ class Measurement:
 #: k_t 1e5 N/m) with the damper as an ideal force actuator F, state x = (fd, z2dot, z1 - q, z1dot), the road
 #: velocity as the disturbance, and the cost J = E[(z2''/1 m/s^2)^2 + (fd/0.05 m)^2 + ((z1 - q)/0.005 m)^2
 #: + (F/2000 N)^2] (Bryson's rule; z2'' = -(k_s fd + F)/m_b brings a state-input cross term).  The design
-#: is `design_lqr` in tests/test_controllers.py, which checks these numbers against scipy.
+#: is `design_lqr` in tests/hers_fmu/test_control.py, which checks these numbers against scipy.
 LQR_GAINS = (-6621.915034, 2850.371940, -28104.433962, -1564.139424)
 
 #: Lower invariant frequency of the passive body acceleration of the Table 1 car [Hz]: below it more damping
 #: lowers |z2''/q| (sky-hook's band), above it less damping does (ADD's band).  The smaller root w of
 #: m_b m_w w^4 - (2 m_b k_s + m_b k_t + 2 m_w k_s) w^2 + 2 k_s k_t = 0, i.e. 7.5698 rad/s, over 2 pi
-#: (docs/controllers.md; tests/test_controllers.py checks it).
+#: (docs/controllers.md; tests/hers_fmu/test_control.py checks it).
 F_CROSS_TABLE1 = 1.204775
 
 
@@ -336,7 +336,7 @@ def pdd(m, c, hesa):
     fd vd and vd^2 do not depend on the sign convention.  With the HESA,
     c_min = F_d / vd and c_max = F(vd, I_max) / vd at the present vd.  This is
     the NPC of Gong et al. (Eq. 26-36) before its restatement in power form:
-    both give the same current (tests/test_controllers.py checks it).
+    both give the same current (tests/hers_fmu/test_control.py checks it).
     """
     vd = m.vd
     if vd == 0.0:

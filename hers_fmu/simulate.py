@@ -5,7 +5,7 @@ Two modes:
 * ``continuous``: the law and the HESA are evaluated at every RK4 stage, so
   the current is a continuous function of the state.  With a small internal
   step (1e-5 s) this is the reference that co-simulation errors are measured
-  against (docs/performance.md, tests/test_coupling_accuracy.py).
+  against (docs/performance.md, tests/system/test_coupling_accuracy.py).
 * ``sampled``: the law samples the state at each output step h and holds the
   current (an ECU); the force F(vd(t), I_k) still follows vd inside the step.
   This is the pure-Python monolithic loop of the benchmark.

@@ -50,7 +50,7 @@ def test_the_shared_constants_are_data_only():
 
 def test_only_the_repair_registers_fmpys_global_logger_proxy():
     """fmpy.logging.addLoggerProxy keeps one process-global callback that dangles once freed."""
-    for path in list(ROOT.glob("cosim/**/*.py")) + list(ROOT.glob("tests/*.py")) + list(ROOT.glob("benchmarks/*.py")):
+    for path in list(ROOT.glob("cosim/**/*.py")) + list(ROOT.glob("tests/**/*.py")) + list(ROOT.glob("benchmarks/*.py")):
         if path.name == "test_hygiene.py":
             continue
         text = path.read_text()

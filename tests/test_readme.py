@@ -103,6 +103,9 @@ def check(cmd, line):
                 assert m.group(1) in extras, f"pip extra [{m.group(1)}] is not in pyproject.toml"
     elif head == "apt-get":
         assert args[0] in ("update", "install"), line
+    elif head == "ruff":
+        assert args[:1] == ["check"], line
+        assert importlib.util.find_spec("ruff") is not None, "ruff is not installed (it is in the [test] extra)"
     else:
         pytest.fail(f"no check for the README command {cmd!r}; add one to tests/test_readme.py")
 

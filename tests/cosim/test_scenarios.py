@@ -8,22 +8,23 @@ import os
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
+import numpy as np
 import pytest
 
-import cosim.scenario as scenario_module
+import cosim.scenario_checks as scenario_checks
 from cosim.cli import main as cli
+from cosim.run import run_variant
 from cosim.scenario import SCENARIO_KEYS, ScenarioError, load_scenario, system_candidates
+from tests.support.scenarios import ROOT, SCENARIOS, short_scenario
 
-ROOT = Path(__file__).resolve().parent.parent
 BUMP = ROOT / "cosim" / "scenarios" / "bump.toml"
 
 
 @pytest.fixture
 def nowhere(tmp_path, monkeypatch):
     """No project fmus/ and an empty current directory: only what a test puts in place is found."""
-    monkeypatch.setattr(scenario_module, "PROJECT_FMUS", tmp_path / "project" / "fmus")
+    monkeypatch.setattr(scenario_checks, "PROJECT_FMUS", tmp_path / "project" / "fmus")
     cwd = tmp_path / "cwd"
     cwd.mkdir()
     monkeypatch.chdir(cwd)
@@ -139,3 +140,43 @@ def test_a_bad_component_swap_is_one_of_the_problems(fmu_dir, tmp_path):
     keys = [k for k, _ in info.value.problems]
     assert keys == ["system.components.QuarterCar", "system.components.Gearbox", "road.v0", "vehicle"], keys
     assert "missing.fmu does not exist" in info.value.problems[0][1]
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
+def test_every_scenario_parses_and_runs(fmu_dir, path):
+    sc = load_scenario(path, fmu_dir=fmu_dir, overrides={"scenario": {"stop_time": 0.2, "t_metrics_from": 0.0}})
+    for v in sc.compare:
+        out = run_variant(sc, v)
+        assert np.all(np.isfinite(out.result.data)) and out.metrics["rms_z2ddot_m_s2"] >= 0
+
+
+@pytest.mark.parametrize("edit,key", [
+    ("[road]\nprofile = \"bump\"", "road.amplitud"),
+    ("step = 0.001", "scenario.step"),
+    ("\na = 0.1", "road.a"),
+    ("m_b = 400.0", "vehicle.m_b"),
+    ("[scenario]", "scenario.colour"),
+    ("controller = \"npc\"", "controllers.npc.controller"),
+])
+def test_bad_scenario_one_line_exit_2(fmu_dir, tmp_path, capsys, edit, key):
+    sc = short_scenario(tmp_path)
+    text = sc.read_text()
+    replacement = {"road.amplitud": "[road]\nprofile = \"bump\"\namplitud = 0.01", "scenario.step": "step = -0.001",
+                   "road.a": "\na = \"tall\"", "vehicle.m_b": "m_b = 0.0", "scenario.colour": "[scenario]\ncolour = 1",
+                   "controllers.npc.controller": "controller = \"fuzzy\""}[key]
+    sc.write_text(text.replace(edit, replacement, 1))
+    assert cli(["run", str(sc), "--fmus", str(fmu_dir), "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and str(sc) in err and key in err
+
+
+def test_swap_by_scenario(fmu_dir, tmp_path):
+    """[system.components] replaces one FMU: here the same plant under another file name."""
+    shutil.copy(fmu_dir / "QuarterCar.fmu", tmp_path / "OtherPlant.fmu")
+    sc = short_scenario(tmp_path)
+    sc.write_text(sc.read_text() + '\n[system.components]\nQuarterCar = "OtherPlant.fmu"\n')
+    s = load_scenario(sc, fmu_dir=fmu_dir)
+    assert s.components["QuarterCar"].name == "OtherPlant.fmu"
+    with pytest.raises(ScenarioError, match="system.components.Gearbox"):
+        sc.write_text(sc.read_text() + 'Gearbox = "OtherPlant.fmu"\n')
+        load_scenario(sc, fmu_dir=fmu_dir)

@@ -3,7 +3,7 @@
 Ecos (ecospy), libcosim (libcosimpy) and fmpy.ssp.simulation.simulate_ssp are all fixed-step Jacobi
 masters. Each is compared with `cosim.master.Master(..., algorithm="jacobi")` on the same SSP, the
 same scenario (0.5 s at h = 1 ms, NPC control, bump and random road) and the same parameters. Each
-master sets the parameters its own way (tests/masters.py). Rows are aligned on the step index k
+master sets the parameters its own way (tests/support/masters.py). Rows are aligned on the step index k
 (t_k = k h), not on the masters' time stamps.
 
 Tolerance: for every Real output s, max_k |s_master(t_k) - s_cosim(t_k)| <= 1e-9 * max_k |s_cosim(t_k)|.
@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import masters as M
+from tests.support import masters as M
 
 M.defuse_pythonfmu_exit()
 
@@ -211,9 +211,9 @@ def test_ecos_cli_without_preload_runs_on_zeros(sandbox, ssp):
 
 PROXY_SCRIPT = textwrap.dedent("""
     import sys
-    sys.path.insert(0, {tests!r})
+    sys.path.insert(0, {root!r})
     import numpy as np
-    import masters as M
+    from tests.support import masters as M
     M.defuse_pythonfmu_exit()
     tr = M.run_ecos({system!r}, {h!r}, {t!r}, {values!r}, signals={signals!r}, pin=True)
     np.savez({out!r}, **tr)
@@ -230,7 +230,7 @@ def test_proxyfmu_with_libpython_preload(sandbox, ssp, signals, reference):
     binaries = M.ecos_binaries(sandbox.work / "bin")
     system = M.proxy_ssp(ssp, sandbox.work / "proxy_system", ["HersController"])
     out = sandbox.work / "proxy.npz"
-    script = PROXY_SCRIPT.format(tests=str(Path(__file__).parent), system=str(system), h=H, t=T,
+    script = PROXY_SCRIPT.format(root=str(Path(__file__).resolve().parents[2]), system=str(system), h=H, t=T,
                                  values=SCENARIOS["random"], signals=signals, out=str(out))
     env = dict(os.environ, LD_PRELOAD=M.LIBPYTHON)
     proc = subprocess.run([sys.executable, "-c", script], cwd=binaries["proxyfmu"].parent, env=env,

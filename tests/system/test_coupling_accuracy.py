@@ -1,4 +1,4 @@
-"""Issue 9: the FMU pair stays accurate and stable under Jacobi coupling at 5-20 ms.
+"""The implicit damper coupling: the FMU pair stays accurate and stable under Jacobi coupling at 5-20 ms.
 
 The reference is the continuous monolithic closed loop (hers_fmu.simulate, RK4 at
 1e-5 s, the law and the HESA evaluated at every stage).  The co-simulation uses the

@@ -1,4 +1,4 @@
-"""Stateful FMI 2.0 fuzzer over the three FMUs (issue 10).
+"""Stateful FMI 2.0 fuzzer over the three FMUs (docs/robustness.md).
 
 One hypothesis `RuleBasedStateMachine` per FMU drives fmpy's FMU2Slave (its raw ctypes functions, so that
 every status is seen) with random call sequences: setReal / setInteger / setBoolean with valid, boundary,
@@ -37,7 +37,7 @@ bound at the declared minimum values.
 CI: 150 examples per FMU, derandomized (the same sequences every run); nightly: HERS_FUZZ_EXAMPLES=2000 (new
 random sequences every run; a failure prints the blob that reproduces it).  The child is run as
 
-    python tests/test_fuzz_fmi.py --child MODEL FMU_DIR [--examples N] [--trace FILE]
+    python tests/fmus/test_fuzz_fmi.py --child MODEL FMU_DIR [--examples N] [--trace FILE]
 """
 from __future__ import annotations
 
@@ -1062,7 +1062,7 @@ if __name__ != "__main__":
     WORK_SCRIPT = r"""
 import sys, json, time
 sys.path.insert(0, sys.argv[1])
-from fmi_util import Instance
+from tests.support.fmi import Instance
 model, values, t0, h = sys.argv[2], json.loads(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5])
 inst = Instance(sys.argv[6], values=values, init=False, t0=t0)
 inst.s.enterInitializationMode()
@@ -1080,7 +1080,7 @@ print(json.dumps(out), flush=True)
         import json
         procs = {}
         for case, (model, values, t0, h, *_) in WORK_CASES.items():
-            cmd = [sys.executable, "-c", WORK_SCRIPT, str(Path(__file__).resolve().parent), model,
+            cmd = [sys.executable, "-c", WORK_SCRIPT, str(Path(__file__).resolve().parents[2]), model,
                    json.dumps(values), repr(t0), repr(h), str(fmu_dir / f"{model}.fmu")]
             procs[case] = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         deadline = time.monotonic() + 10.0  # process start-up included; unbounded calls ran for hours
@@ -1103,5 +1103,5 @@ print(json.dumps(out), flush=True)
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # the repository: cosim.master
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the repository: cosim.master
     child_main(sys.argv[1:])

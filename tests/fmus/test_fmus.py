@@ -1,4 +1,4 @@
-"""The three FMUs (issue 3): build, conformance, contract, equality with hers_fmu, state, bad input."""
+"""The three FMUs: build, conformance, contract, equality with hers_fmu, state, bad input."""
 import json
 import math
 import subprocess
@@ -11,7 +11,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from fmi_util import Instance
+from tests.support.fmi import Instance
 from hers_fmu.control import ControllerParams, Measurement, command_current
 from hers_fmu.hesa import DEFAULT_HESA, damper_force, force_slope, generator
 from hers_fmu.road import Road, RoadParams
@@ -92,7 +92,7 @@ def test_unique_module_names(fmu_dir):
 
 
 def test_build_cli_only_named_and_bad_name(tmp_path):
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     proc = subprocess.run([sys.executable, str(root / "build_fmu.py"), "--out", str(tmp_path), "Road"],
                           capture_output=True, text=True)
     assert proc.returncode == 0 and "Road.fmu" in proc.stdout
@@ -326,7 +326,7 @@ def test_replay_measured_signals_through_controller(fmu_dir, tmp_path):
     assert np.all(res["F"][1:] * vd_sampled[1:] >= -1e-9)
 
 
-BARE_HOST = Path(__file__).with_name("bare_host.py")
+BARE_HOST = Path(__file__).resolve().parents[1] / "support" / "bare_host.py"
 
 
 @pytest.mark.parametrize("name", MODELS)

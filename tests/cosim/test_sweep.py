@@ -1,4 +1,4 @@
-"""Sweeps (issue 7): process pool vs Dask, resume after a kill, failed rows, a row re-run alone, bad files."""
+"""Sweeps: process pool vs Dask, resume after a kill, failed rows, a row re-run alone, bad files."""
 import json
 import os
 import signal
@@ -12,7 +12,7 @@ import pytest
 from cosim.cli import main as cli
 from cosim.sweep import ROAD_CLASSES, load_sweep, plot_sweep, read_table, run_sweep
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 BASE = ROOT / "cosim" / "scenarios" / "random_C_20.toml"
 SWEEPS = sorted((ROOT / "cosim" / "sweeps").glob("*.toml"))
 

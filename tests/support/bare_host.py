@@ -1,6 +1,6 @@
 """A bare FMI 2.0 co-simulation host: ctypes and the standard library only, with numpy and scipy blocked.
 
-    python tests/bare_host.py X.fmu    -> prints JSON {numpy_blocked, status, outputs}
+    python tests/support/bare_host.py X.fmu    -> prints JSON {numpy_blocked, status, outputs}
 
 Proves that an FMU's step path needs nothing but the Python interpreter.
 """

@@ -1,4 +1,4 @@
-"""The co-simulation master under faults (issue 10): small fault-injection FMUs built here.
+"""The co-simulation master under faults: small fault-injection FMUs built here.
 
 tests/fixtures/faulty/ builds a quarter-car stand-in (the QuarterCar interface) that fails from t_fail on:
 fmi2Discard (do_step returns False), fmi2Error (logged error) or fmi2Fatal (an exception in do_step); and
@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "fixtures" / "faulty"))
 
 from build_faulty import bad_fmu_files, build_faulty  # noqa: E402

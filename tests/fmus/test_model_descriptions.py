@@ -6,7 +6,7 @@ code that declares them must leave them byte for byte as they were; only the per
 are masked. After an intended interface change (a new variable, documented in docs/interface.md),
 regenerate the reference files and review the diff:
 
-    python build_fmu.py && python tests/test_model_descriptions.py fmus
+    python build_fmu.py && python tests/fmus/test_model_descriptions.py fmus
 """
 import re
 import sys
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-REFERENCE = Path(__file__).resolve().parent / "data" / "model_descriptions"
+REFERENCE = Path(__file__).resolve().parents[1] / "data" / "model_descriptions"
 MODELS = ("HersController", "QuarterCar", "Road")
 
 

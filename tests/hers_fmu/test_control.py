@@ -1,9 +1,9 @@
-"""The comfort, road-holding and harvest laws of issue 8: switching tables, bounds, designs, FMU equality.
+"""hers_fmu.control: every law's switching table, bounds, registry, LQR design and bad input (Sec. 4, 5.2).
 
-Every law is checked on hand-computed cases at low speed (|vd| = 0.01 m/s), where the HESA's range is wide
-enough to show the switching: F_d(+0.01) = 114.50 N, F(+0.01, 5 A) = 404.37 N, F_d(-0.01) = -162.14 N,
-F(-0.01, 5 A) = -507.24 N.  An "on" row gives the force the law asks for, an "off" row I = 0.
-The laws read their signals independently, so a table row need not satisfy vd = z2dot - z1dot.
+The laws beyond the paper's are checked on hand-computed cases at low speed (|vd| = 0.01 m/s), where the
+HESA's range is wide enough to show the switching: F_d(+0.01) = 114.50 N, F(+0.01, 5 A) = 404.37 N,
+F_d(-0.01) = -162.14 N, F(-0.01, 5 A) = -507.24 N.  An "on" row gives the force the law asks for, an "off"
+row I = 0.  The laws read their signals independently, so a table row need not satisfy vd = z2dot - z1dot.
 """
 import math
 
@@ -12,16 +12,104 @@ import pytest
 import scipy.linalg as sl
 from hypothesis import example, given, settings, strategies as st
 
-from fmi_util import Instance
 from hers_fmu import HersValueError
 from hers_fmu.control import (F_CROSS_TABLE1, LAW_IDS, LAWS, LQR_GAINS, NEEDS, ControllerParams, Measurement,
-                              command_current)
-from hers_fmu.hesa import damper_force, generator
+                              command_current, law_name)
+from hers_fmu.hesa import damper_force, generator, uncontrolled_force
 from hers_fmu.road import Road, RoadParams
 from hers_fmu.simulate import simulate
 from hers_fmu.vehicle import DEFAULT_CAR
 
 C = ControllerParams()
+sig = st.floats(-5.0, 5.0, allow_nan=False)
+
+
+@pytest.mark.parametrize("law", sorted(LAWS))
+@given(fd=st.floats(-0.3, 0.3, allow_nan=False), vd=sig, z2dot=sig, z1dot=sig, z2ddot=st.floats(-50, 50))
+def test_current_within_bounds(law, fd, vd, z2dot, z1dot, z2ddot):
+    i = command_current(law, Measurement(fd, vd, z2dot, z1dot, z2ddot), C)
+    assert 0.0 <= i <= C.I_max
+
+
+def test_registry_ids_are_the_fmu_values():
+    assert LAW_IDS["passive"] == 0 and LAW_IDS["npc"] == 1 and LAW_IDS["skyhook"] == 2
+    assert law_name(1) == "npc" and law_name("skyhook") == "skyhook"
+    with pytest.raises(HersValueError, match=r"controller must be one of .*0 = passive.* but was 99"):
+        law_name(99)
+
+
+@pytest.mark.parametrize("i0", [0.0, 3.0, 5.0])
+def test_passive_is_constant(i0):
+    c = ControllerParams(I_passive=i0)
+    assert command_current("passive", Measurement(0.01, 0.2, 0.1, -0.1), c) == i0
+
+
+@given(fd=st.floats(-0.2, 0.2), vd=st.floats(-2, 2))
+def test_npc_zero_when_power_cannot_be_reduced(fd, vd):
+    """Eq. 32: fd vd >= 0 gives I = 0."""
+    if fd * vd >= 0:
+        assert command_current("npc", Measurement(fd, vd, 0.0, 0.0), C) == 0.0
+
+
+@given(fd=st.floats(-0.2, 0.2), vd=st.floats(-2, 2))
+def test_npc_zeroes_net_power_where_it_can(fd, vd):
+    """Eq. 28-36: F = -k_s fd unless clipped by I = 0 (F_d alone too big) or by I_max."""
+    if fd * vd >= 0:
+        return
+    i = command_current("npc", Measurement(fd, vd, 0.0, 0.0), C)
+    f = damper_force(vd, i)
+    target = -C.k_s * fd
+    if 0.0 < i < C.I_max:
+        assert f == pytest.approx(target, rel=1e-9, abs=1e-6)
+    elif i == 0.0:
+        # F_d alone already exceeds |k_s fd| on this stroke
+        assert abs(uncontrolled_force(vd)) >= abs(target) - 1e-9
+    else:
+        assert abs(f) <= abs(target) + 1e-9
+
+
+def test_npc_example_in_blend_region():
+    # extension, spring compressed: target 15000 * 0.01 = 150 N; F_d(0.005) = 57 N
+    m = Measurement(fd=-0.01, vd=0.005)
+    i = command_current("npc", m, C)
+    assert 0 < i < C.I_max
+    assert damper_force(0.005, i) == pytest.approx(150.0)
+
+
+def test_skyhook_sign_and_target():
+    # body moving up faster than the wheel: extension, F_sky = 2100 (0.3 - 0.45 * 0.1) = 535.5 N
+    m = Measurement(fd=0.0, vd=0.2, z2dot=0.3, z1dot=0.1)
+    i = command_current("skyhook", m, C)
+    # F_d(0.2) = 2000 N > 535.5 N: the damper is already too hard, so I = 0
+    assert i == 0.0
+    # low speed: F_d(0.01) = 114 N < F_sky = 2100 (0.4 - 0.045 * 0.39 ...)
+    m = Measurement(fd=0.0, vd=0.01, z2dot=0.4, z1dot=0.39)
+    i = command_current("skyhook", m, C)
+    target = C.c_sky * (0.4 - C.alpha * 0.39)
+    assert 0 < i <= C.I_max
+    if i < C.I_max:
+        assert damper_force(0.01, i) == pytest.approx(target)
+    # wrong sign for the stroke: desired tension while compressing
+    assert command_current("skyhook", Measurement(vd=-0.1, z2dot=0.2, z1dot=0.3), C) == 0.0
+
+
+@pytest.mark.parametrize("name", ["fd", "vd", "z2dot", "z1dot", "z2ddot"])
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_non_finite_signal_names_it(name, bad):
+    m = Measurement()
+    setattr(m, name, bad)
+    with pytest.raises(ValueError, match=rf"^{name} must be finite"):
+        command_current("npc", m, C)
+
+
+@pytest.mark.parametrize("kw,name", [
+    (dict(I_max=-1.0), "I_max"), (dict(I_passive=6.0), "I_passive"), (dict(alpha=2.0), "alpha"),
+    (dict(c_sky=math.nan), "c_sky"), (dict(k_s=-1.0), "k_s")])
+def test_bad_controller_params(kw, name):
+    with pytest.raises(HersValueError, match=rf"^{name} must"):
+        ControllerParams(**kw)
+
+
 NEW = ("groundhook", "hybrid", "add", "sh_add", "pdd", "lqr", "npc_harvest")
 
 
@@ -246,7 +334,6 @@ def test_npc_harvest_power_grows_with_weight(fd, vd, w):
 
 
 # ---- every law: bounds, dissipation, parameters ---------------------------------------------
-sig = st.floats(-5.0, 5.0, allow_nan=False)
 
 
 @pytest.mark.parametrize("law", sorted(LAWS))
@@ -287,91 +374,3 @@ def test_simulate_feeds_acceleration_of_previous_current_and_tyre_deflection():
             m = Measurement(r["fd"][k + 1], r["vd"][k + 1], r["z2dot"][k + 1], r["z1dot"][k + 1], acc,
                             r["z1"][k + 1] - r["q"][k + 1])
             assert r["I"][k + 1] == pytest.approx(command_current(law, m, C), abs=1e-12)
-
-
-# ---- the FMU: inputs, parameters, equality with the library ---------------------------------------
-def test_fmu_declares_new_inputs_and_parameters(fmu_dir):
-    from fmpy import read_model_description
-    by = {v.name: v for v in read_model_description(str(fmu_dir / "HersController.fmu")).modelVariables}
-    assert (by["z2ddot"].causality, by["z2ddot"].unit) == ("input", "m/s2")
-    assert (by["F_tire"].causality, by["F_tire"].unit) == ("input", "N")
-    units = {"c_gnd": "N.s/m", "c_hyb": "N.s/m", "alpha_hyb": "1", "f_cross": "Hz", "k_t": "N/m", "lqr_fd": "N/m",
-             "lqr_z2dot": "N.s/m", "lqr_tire": "N/m", "lqr_z1dot": "N.s/m", "w_harvest": "1"}
-    for name, unit in units.items():
-        v = by[name]
-        assert v.causality == "parameter" and v.unit == unit and v.description
-        assert float(v.start) == getattr(C, name)
-    assert (by["w_harvest"].min, by["w_harvest"].max) == ("0.0", "1.0")
-    for n, i in LAW_IDS.items():
-        assert f"{i} = {n}" in by["controller"].description
-
-
-def test_default_system_feeds_acceleration_and_tyre_force(fmu_dir):
-    from cosim.ssp import PLAIN_CONNECTIONS, read_ssp
-    system = read_ssp(fmu_dir / "HersSystem.ssp")
-    conns = {(c.start, c.start_connector, c.end, c.end_connector) for c in system.connections}
-    assert ("QuarterCar", "z2ddot", "HersController", "z2ddot") in conns
-    assert ("QuarterCar", "F_tire", "HersController", "F_tire") in conns
-    assert not any(c.end_connector in ("z2ddot", "F_tire") for c in PLAIN_CONNECTIONS)
-
-
-CUSTOM = {"I_max": 4.0, "c_sky": 2500.0, "alpha": 0.3, "k_s": 14000.0, "c_gnd": 2500.0, "c_hyb": 3000.0,
-          "alpha_hyb": 0.35, "f_cross": 2.0, "k_t": 120000.0, "lqr_fd": -5000.0, "lqr_z2dot": 3000.0,
-          "lqr_tire": -20000.0, "lqr_z1dot": -1000.0, "w_harvest": 0.6, "I_passive": 2.0}
-
-
-@pytest.mark.parametrize("law", sorted(LAWS, key=LAW_IDS.get))
-@pytest.mark.parametrize("custom", [False, True], ids=["defaults", "custom"])
-def test_fmu_matches_library_with_every_signal(fmu_dir, law, custom):
-    values = {"controller": LAW_IDS[law], **(CUSTOM if custom else {})}
-    c = ControllerParams(**{k: v for k, v in values.items() if k != "controller"})
-    inst = Instance(fmu_dir / "HersController.fmu", values=values)
-    rng = np.random.default_rng(LAW_IDS[law])
-    k_t = values.get("k_t", 1e5)
-    try:
-        for k in range(150):
-            fd, vd, z2dot, z1dot, z2ddot, f_tire = (float(x) for x in rng.normal(0, [0.02, 0.05, 0.2, 0.3, 3, 600]))
-            for n, v in zip(("fd", "vd", "z2dot", "z1dot", "z2ddot", "F_tire"), (fd, vd, z2dot, z1dot, z2ddot, f_tire)):
-                inst.set(n, v)
-            inst.s.doStep(k * 1e-3, 1e-3)
-            i = command_current(law, Measurement(fd, vd, z2dot, z1dot, z2ddot, f_tire / k_t), c)
-            f = damper_force(vd, i)
-            assert inst.get("I") == pytest.approx(i, abs=1e-12)
-            assert inst.get("F") == pytest.approx(f, rel=1e-12, abs=1e-12)
-            assert inst.get("P_net") == pytest.approx((c.k_s * fd + f) * vd, rel=1e-12, abs=1e-12)
-            assert inst.get("P_elec") == pytest.approx(generator(vd, i).p_elec, rel=1e-12, abs=1e-12)
-    finally:
-        inst.close()
-
-
-@pytest.mark.parametrize("var", ["z2ddot", "F_tire"])
-def test_fmu_refuses_non_finite_new_inputs(fmu_dir, var):
-    inst = Instance(fmu_dir / "HersController.fmu", values={"controller": LAW_IDS["lqr"]})
-    try:
-        assert inst.status_of(inst.s.setReal, [inst.vr[var].valueReference], [math.nan]) == 3
-        assert any(var in m for _, m in inst.messages)
-    finally:
-        inst.close()
-
-
-@pytest.mark.parametrize("law", ["add", "sh_add", "lqr"])
-def test_cosimulation_follows_the_monolithic_loop(fmu_dir, law):
-    """The default system (z2ddot and F_tire connected) against hers_fmu.simulate, sampled, on the bump.
-
-    The states agree to 0.1 % (1 % asserted).  QuarterCar.z2ddot at t_k is the left limit (the force of the
-    previous current); simulate's z2ddot column uses the current chosen at t_k, which for an on-off law
-    differs at every switch, so the acceleration is compared in simulate's convention, rebuilt from the
-    co-simulation's own F.  SH-ADD takes a couple of switching decisions differently (4 %).
-    """
-    from cosim.master import Master
-    from cosim.ssp import read_ssp
-    ref = simulate(Road(RoadParams(profile="bump")), 1.0, 1e-3, law=law, mode="sampled", h_int=2.5e-4)
-    r = Master(read_ssp(fmu_dir / "HersSystem.ssp"), 1e-3, 1.0,
-               values={"Road": {"profile": 1}, "HersController": {"controller": LAW_IDS[law]}}).run()
-    assert r["HersController.I"].max() > 0
-
-    def rel(a, b):
-        return np.sqrt(np.mean((a - b) ** 2)) / np.sqrt(np.mean(b ** 2))
-    assert rel(r["QuarterCar.z2dot"], ref["z2dot"]) < 0.01 and rel(r["QuarterCar.fd"], ref["fd"]) < 0.01
-    acc = -(DEFAULT_CAR.k_s * r["QuarterCar.fd"] + r["HersController.F"]) / DEFAULT_CAR.m_b
-    assert rel(acc, ref["z2ddot"]) < 0.08

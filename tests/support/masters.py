@@ -38,7 +38,7 @@ in ``finally``. Ecos, libcosim and fmpy all put their extraction folders there, 
 leaves nothing behind. An Ecos run on a zipped .ssp is unpacked here first, because Ecos leaks
 ``$TMPDIR/ecos_ssp_<uuid>`` for zipped SSPs.
 
-``python tests/masters.py bench [--seconds 5] [--reps 3]`` measures the per-step time of every
+``python tests/support/masters.py bench [--seconds 5] [--reps 3]`` measures the per-step time of every
 master. Each measurement runs in a fresh process pinned to CPU 0 (docs/fmi-tools.md has the
 numbers).
 """
@@ -66,7 +66,7 @@ from xml.etree import ElementTree as ET
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
@@ -917,7 +917,7 @@ def compare(a, b, signals=None):
 
 
 # ------------------------------------------------------------------------------------------------
-# benchmark: python tests/masters.py bench
+# benchmark: python tests/support/masters.py bench
 # ------------------------------------------------------------------------------------------------
 
 BENCH_VALUES = {"Road": {"profile": 2}, "HersController": {"controller": 1}}
@@ -981,7 +981,7 @@ def _bench_main(argv):
     import argparse
     import statistics
 
-    ap = argparse.ArgumentParser(prog="python tests/masters.py bench", description=_bench_main.__doc__)
+    ap = argparse.ArgumentParser(prog="python tests/support/masters.py bench", description=_bench_main.__doc__)
     ap.add_argument("--seconds", type=float, default=5.0, help="simulated time [s] (default 5)")
     ap.add_argument("--reps", type=int, default=3, help="fresh processes per master (default 3)")
     ap.add_argument("--unpinned", action="store_true", help="also measure without pinning")

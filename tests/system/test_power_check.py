@@ -1,4 +1,4 @@
-"""Physics check of the co-simulation (issue 8): the power a linear damper dissipates on a random road.
+"""Physics check of the co-simulation: the power a linear damper dissipates on a random road.
 
 Theory.  The road of Eq. 43 is q' = -2 pi f0 q + b w(t), b = 2 pi n0 sqrt(G_q v) (/ sqrt 2 with iso_psd).
 The road pushes the tyre with k_t (q - z1), so it feeds the car the power k_t (q - z1) q'.  For white road

@@ -1,4 +1,4 @@
-"""`hers-cosim benchmark --quick` (issue 8): every law runs, the report ranks them and names the best."""
+"""The controller benchmark, `hers-cosim benchmark --quick`: every law runs, the report ranks them and names the best."""
 from cosim.cli import main as cli
 
 

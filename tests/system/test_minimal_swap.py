@@ -10,7 +10,7 @@ tangent, no z2ddot, no F_tire, and parameters of their own names. Shown here:
 * the same by editing the component's ``source`` in fmus/HersSystem.ssp;
 * fmus/HersSystemPlain.ssp (written by build_fmu.py) with one ``source`` changed runs in
   fmpy.simulate_ssp, Ecos and libcosim, and matches cosim's Jacobi run to 1e-9 of each peak (the
-  tolerance of tests/test_third_party.py: the same binaries on the same inputs; only the masters'
+  tolerance of tests/system/test_third_party.py: the same binaries on the same inputs; only the masters'
   float time stamps differ);
 * lqr, add and sh_add on the foreign plant are refused before the run, with the law, the signal and
   the component named; the other laws run;
@@ -19,7 +19,7 @@ tangent, no z2ddot, no F_tire, and parameters of their own names. Shown here:
 
 Tolerances against our own blocks: ForeignPlant integrates the equations of QuarterCar with the same
 RK4 at 0.25 ms sub-steps, so against our plant at ``h_sub_max = 2.5e-4`` only the float operation order
-differs: 1e-12 of each signal's peak (measured for the same integrator in tests/test_vendor_swap.py:
+differs: 1e-12 of each signal's peak (measured for the same integrator in tests/system/test_vendor_swap.py:
 <= 4e-15). ForeignDamper and HersController(damper = linear, c_lin = 1500) both hold 1500 vd over the
 step: 1e-12 of the peak.
 """
@@ -36,7 +36,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-import masters as M
+from tests.support import masters as M
 from cosim.cli import main as cli
 from cosim.contract import LAW_NEEDS, MINIMAL_CONTRACT, ContractError, Coupling, CouplingWarning
 from cosim.master import FmuCache, Master
@@ -48,7 +48,7 @@ from tests.fixtures.vendor.build_vendor import build_vendor_fmus
 
 M.defuse_pythonfmu_exit()
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 H, T = 1e-3, 0.5
 SLOT = {"ForeignPlant": "QuarterCar", "ForeignDamper": "HersController"}
 ALGORITHMS = ["gauss-seidel", "jacobi"]
@@ -155,7 +155,7 @@ def test_foreign_fmus_conform(foreign, tmp_path, name):
 
 def test_foreign_fmus_hold_their_outputs_and_refuse_bad_calls(foreign):
     """Zero-order hold, FMU state round trip, fmi2Error (3) with a logged message for bad values and h <= 0."""
-    from fmi_util import Instance
+    from tests.support.fmi import Instance
 
     d = Instance(foreign["ForeignDamper"], "d", values={"vd": 0.2})
     try:

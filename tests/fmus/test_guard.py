@@ -29,7 +29,7 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE,  # noqa: E402
 
 from fmus.guard.guard import generate_header, guard_fmu  # noqa: E402
 
-HERE = Path(__file__).resolve().parent.parent / "fmus" / "guard"
+HERE = Path(__file__).resolve().parents[2] / "fmus" / "guard"
 SLAVE = HERE / "_testslave" / "GuardTestSlave.py"
 ID = "GuardTestSlave"
 VR = dict(u=0, k=1, y=2, k2=3, offset=4, steps=5, mode=6, flag=7, label=8)

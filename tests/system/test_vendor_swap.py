@@ -7,7 +7,7 @@ The foreign FMUs are C source FMUs built with fmpy's CMake support (tests/fixtur
 * ``LinearDamper`` replaces ``HersController``: F = c vd, zero-order hold, c = 1500 N s/m.
 
 Connections. The vendor blocks lack the optional implicit-coupling signals (Road.qdot,
-HersController.dF_dvd, F_0, issue 9), so every system here, ours included, uses
+HersController.dF_dvd, F_0, docs/performance.md), so every system here, ours included, uses
 ``PLAIN_CONNECTIONS``. With IMPLICIT_CONNECTIONS the swapped SSP would name connectors the foreign
 FMUs do not have. Our QuarterCar, seeing those inputs at their start value 0, behaves exactly like
 the plain contract. So "our system" and "the swapped system" differ in the component's ``source``
@@ -27,7 +27,7 @@ Tolerances, and why:
   (~1e-2, test_vendor_damper_loop_converges_to_monolithic).
 * Damper swap: LinearDamper and HersController(damper=1, c_lin=1500) are both a zero-order-hold
   c vd. 1e-12 of the peak (measured: identical).
-* Third-party masters on the swapped SSPs: the same 1e-9 as tests/test_third_party.py.
+* Third-party masters on the swapped SSPs: the same 1e-9 as tests/system/test_third_party.py.
 """
 import zipfile
 from xml.etree import ElementTree as ET
@@ -35,7 +35,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 import pytest
 
-import masters as M
+from tests.support import masters as M
 from cosim.ssp import PLAIN_CONNECTIONS, SSD_NS, write_system_ssp
 from fmpy.validation import validate_fmu
 from tests.fixtures.vendor.build_vendor import build_vendor_fmus
@@ -131,10 +131,10 @@ def test_vendor_fmus_honour_the_contract(vendor_fmus):
     LinearDamper: zero-order hold. After doStep, F = c vd(set before the doStep), and a later set
     does not change it. VendorQuarterCar: outputs frozen after doStep, FMU state round trip bitwise.
     Both: NaN/inf and h <= 0 give fmi2Error (3) and a message logged at status fmi2Error. (Its text
-    is passed printf-style as ("%s", text). fmi_util's logger does not format, so only the status is
+    is passed printf-style as ("%s", text). tests.support.fmi's logger does not format, so only the status is
     checked here.)
     """
-    from fmi_util import Instance
+    from tests.support.fmi import Instance
 
     d = Instance(vendor_fmus["LinearDamper"], "ld", values={"vd": 0.2})
     try:
