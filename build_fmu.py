@@ -2,6 +2,8 @@
 
     python build_fmu.py                      # fmus/HersController.fmu, QuarterCar.fmu, Road.fmu, HersSystem.ssp
     python build_fmu.py --out DIR Road       # only the named FMUs, into DIR
+    python build_fmu.py --cross-check        # also the FMI cross-check reference sets, fmus/cross-check/
+    python build_fmu.py --system             # also fmus/HersSystem.fmu, the SSP as one container FMU
 
 Prints each file it wrote; on failure prints one line naming the file and exits 1.
 """
@@ -20,6 +22,10 @@ def main(argv=None):
     ap.add_argument("names", nargs="*", metavar="NAME", help=f"FMUs to build (default: all of {', '.join(MODELS)})")
     ap.add_argument("--out", default=str(ROOT / "fmus"), help="output folder (default: fmus/)")
     ap.add_argument("--no-guard", action="store_true", help="skip the native guard (debugging only)")
+    ap.add_argument("--cross-check", action="store_true",
+                    help="write the FMI cross-check reference sets into OUT/cross-check/ (fmus/crosscheck.py)")
+    ap.add_argument("--system", action="store_true",
+                    help="build OUT/HersSystem.fmu from OUT/HersSystem.ssp with fmucontainer (fmus/system.py)")
     args = ap.parse_args(argv)
     unknown = [n for n in args.names if n not in MODELS]
     if unknown:
@@ -34,7 +40,15 @@ def main(argv=None):
             from cosim.ssp import write_system_ssp
             ssp = write_system_ssp(out / "HersSystem.ssp", {n: out / f"{n}.fmu" for n in MODELS})
             print(f"built {ssp} ({ssp.stat().st_size / 1024:.0f} kB)")
-    except BuildError as e:
+        if args.cross_check:
+            from fmus.crosscheck import build_cross_check
+            for d in build_cross_check(out / "cross-check", fmu_dir=out):
+                print(f"built {d}")
+        if args.system:
+            from fmus.system import build_system
+            fmu = build_system(out / "HersSystem.ssp", out / "HersSystem.fmu")
+            print(f"built {fmu} ({fmu.stat().st_size / 1024:.0f} kB)")
+    except (BuildError, RuntimeError, FileNotFoundError) as e:
         print(f"build_fmu.py: {e}", file=sys.stderr)
         return 1
     return 0

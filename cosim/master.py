@@ -602,7 +602,8 @@ def replay(fmu, inputs, step, values=None, cache=None, name=None):
     n_steps = int(round((t_tab[-1] - t_tab[0]) / step))
     t0 = float(t_tab[0])
     time = t0 + step * np.arange(n_steps + 1)
-    table = np.column_stack([np.interp(time, t_tab, np.asarray(inputs[n], dtype=float)) for n in names])
+    table = np.column_stack([np.interp(time, t_tab, np.asarray(inputs[n], dtype=float)) for n in names]) \
+        if names else np.empty((n_steps + 1, 0))  # an FMU without inputs (a road) replays on time alone
     data = np.empty((n_steps + 1, u.n_out + u.n_bout))
 
     def put(k):
