@@ -1,0 +1,166 @@
+"""fmus/HersSystem.fmu, the SSP as one container FMU (`python build_fmu.py --system`, fmus/system.py).
+
+The container is run by two hosts, fmpy.simulate_fmu and Ecos (ecospy, in this process, pinned to one
+core as tests/test_third_party.py does), and compared with cosim's Jacobi run of the same
+HersSystem.ssp, same parameters, 1 s at h = 1 ms.  Tolerance: for each of the six outputs,
+max_k |container(t_k) - cosim(t_k)| <= 1e-9 max_k |cosim(t_k)|.  Measured: 0, bit for bit, in both
+hosts: the container steps Jacobi on t0 + k h like cosim (fmus/system.py).
+"""
+import os
+import re
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import masters as M
+
+ROOT = Path(__file__).resolve().parent.parent
+M.defuse_pythonfmu_exit()
+
+H, T = 1e-3, 1.0
+N = int(round(T / H))
+RTOL = 1e-9
+OUTPUTS = ["QuarterCar.z2ddot", "QuarterCar.fd", "QuarterCar.F_tire", "HersController.I", "HersController.F",
+           "HersController.P_elec"]
+#: (Road parameters, law): the bump with NPC, the random road with skyhook and with LQR (which reads F_tire).
+SCENARIOS = {
+    "bump-npc": ({"profile": 1}, 1),
+    "random-skyhook": ({"profile": 2, "seed": 7, "v0": 15.0}, 2),
+    "random-lqr": ({"profile": 2}, 8),
+    "impulse-add": ({"profile": 4, "t_start": 0.1, "amplitude": 0.02}, 5),
+}
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """`python build_fmu.py --out DIR --system`: DIR holds the FMUs, HersSystem.ssp and HersSystem.fmu."""
+    out = tmp_path_factory.mktemp("system")
+    proc = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--out", str(out), "--system"],
+                          capture_output=True, text=True, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert (out / "HersSystem.fmu").is_file()
+    return out
+
+
+@pytest.fixture(scope="module")
+def cosim_jacobi(built):
+    from cosim.master import FmuCache
+
+    cache = FmuCache()
+    done = {}
+
+    def get(scenario):
+        if scenario not in done:
+            road, law = SCENARIOS[scenario]
+            done[scenario] = M.run_cosim(built / "HersSystem.ssp", H, T, {"Road": road, "HersController": {"controller": law}},
+                                         signals=OUTPUTS, algorithm="jacobi", cache=cache)
+        return done[scenario]
+    yield get
+    cache.close()
+
+
+def _container_values(scenario):
+    road, law = SCENARIOS[scenario]
+    values = {f"Road.{k}": v for k, v in road.items()}
+    values["HersController.controller"] = law
+    return values
+
+
+def _agreement(trace, ref):
+    """{output: (max |diff|, peak)}; asserts each within RTOL of its peak."""
+    out = {}
+    for s in OUTPUTS:
+        d, peak = float(np.max(np.abs(trace[s] - ref[s]))), float(np.max(np.abs(ref[s])))
+        out[s] = (d, peak)
+    bad = {s: v for s, v in out.items() if not v[0] <= RTOL * v[1]}
+    assert not bad, f"container differs from cosim Jacobi by more than {RTOL:g} of the peak: {bad}"
+    return out
+
+
+@pytest.mark.parametrize("scenario", list(SCENARIOS))
+def test_container_in_fmpy_matches_cosim_jacobi(built, cosim_jacobi, scenario):
+    from fmpy import simulate_fmu
+
+    res = simulate_fmu(str(built / "HersSystem.fmu"), stop_time=T, output_interval=H,
+                       start_values=_container_values(scenario), output=OUTPUTS)
+    ref = cosim_jacobi(scenario)
+    assert len(res) == N + 1 and np.max(np.abs(res["time"] - ref["time"])) < 1e-12
+    diffs = _agreement({s: res[s] for s in OUTPUTS}, ref)
+    assert diffs["HersController.F"][1] > 100.0 and diffs["QuarterCar.z2ddot"][1] > 0.1  # it really moved
+    assert all(d == 0.0 for d, _ in diffs.values()), diffs  # measured: bit for bit (see the docstring)
+
+
+@pytest.fixture
+def sandbox(tmp_path):
+    box = M.Sandbox(tmp_path)
+    with box:
+        yield box
+    assert not box.leftovers, box.leftovers
+
+
+@pytest.mark.parametrize("scenario", ["bump-npc", "random-lqr"])
+def test_container_in_ecos_matches_cosim_jacobi(built, cosim_jacobi, sandbox, scenario):
+    """Ecos runs a one-component SSP holding the container, pinned to CPU 0; parameters with
+    ``set_integer("HersSystem::Road.profile", ...)`` before init."""
+    from cosim.ssp import write_system_ssp
+
+    ssp = write_system_ssp(sandbox.work / "container.ssp", {"HersSystem": built / "HersSystem.fmu"}, connections=[],
+                           name="HersSystemContainer")
+    signals = [f"HersSystem.{s}" for s in OUTPUTS]
+    tr = M.run_ecos(ssp, H, T, {"HersSystem": _container_values(scenario)}, signals=signals, pin=True)
+    assert list(tr["step"]) == list(range(N + 1))
+    diffs = _agreement({s: tr[f"HersSystem.{s}"] for s in OUTPUTS}, cosim_jacobi(scenario))
+    assert all(d == 0.0 for d, _ in diffs.values()), diffs
+
+
+def test_container_declares_the_parameters_and_outputs(built):
+    """The Road parameters and the law as parameters (with the FMUs' starts, units and ranges), the six
+    outputs with their units, no other input or output; licences; fmpy's validation finds no problem."""
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+
+    md = read_model_description(str(built / "HersSystem.fmu"))
+    road = {v.name: v for v in read_model_description(str(built / "Road.fmu")).modelVariables}
+    by = {v.name: v for v in md.modelVariables}
+    assert [v.name for v in md.modelVariables if v.causality == "output"] == OUTPUTS
+    assert [v.name for v in md.modelVariables if v.causality == "input"] == []
+    params = [v.name for v in md.modelVariables if v.causality == "parameter"]
+    assert params == [f"Road.{n}" for n, v in road.items() if v.causality == "parameter"] + ["HersController.controller"]
+    for n in params[:-1]:
+        assert (by[n].start, by[n].unit, by[n].min, by[n].max) == \
+            (road[n[5:]].start, road[n[5:]].unit, road[n[5:]].min, road[n[5:]].max), n
+    assert by["HersController.controller"].start == "1"
+    assert [by[s].unit for s in OUTPUTS] == ["m/s2", "m", "N", "A", "N", "W"]
+    assert md.license == "MIT" and md.coSimulation.modelIdentifier == "HersSystem"
+    assert md.defaultExperiment.stepSize == "0.001"
+    assert validate_fmu(str(built / "HersSystem.fmu")) == []
+    with zipfile.ZipFile(built / "HersSystem.fmu") as z:
+        names = z.namelist()
+        lic = z.read("documentation/licenses/fmu-manipulation-toolbox.txt").decode()
+    assert "Renault SAS" in lic and "Redistribution and use in source and binary forms" in lic
+    assert {"documentation/licenses/README.txt", "documentation/licenses/hers-fmu.txt"} <= set(names)
+    assert sum(1 for n in names if re.fullmatch(r"resources/0\d/documentation/licenses/README.txt", n)) == 3
+
+
+def test_fmutool_says_the_container_is_compliant(built, tmp_path):
+    rc, out = M.fmutool_check(built / "HersSystem.fmu", tmp_path)
+    assert rc == 0, out
+    assert "This FMU seems to be compliant with FMI-2.0" in out, out
+
+
+def test_container_refuses_a_bad_parameter_with_an_error(built):
+    """A law that does not exist: the embedded FMU refuses it, the container returns fmi2Error from
+    fmi2SetInteger and fmpy raises; the log names the variable and the allowed values."""
+    from fmpy import simulate_fmu
+    from fmpy.fmi1 import FMICallException
+
+    messages = []
+    with pytest.raises(FMICallException, match="fmi2SetInteger"):
+        simulate_fmu(str(built / "HersSystem.fmu"), stop_time=0.01, output_interval=H,
+                     start_values={"HersController.controller": 42}, output=OUTPUTS, debug_logging=True,
+                     logger=lambda *a: messages.append(a[-1].decode(errors="replace") if a[-1] else ""))
+    assert any("controller must be one of" in m and "42" in m for m in messages), messages
