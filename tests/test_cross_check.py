@@ -233,3 +233,16 @@ def test_plant_and_road_runs_exercise_the_model(tree, model):
         assert set(share.values()) == {0} and np.all(ref["q"] == 0.0)
     else:
         assert all(count > 0 for count in share.values()), share
+
+
+def test_references_are_reproducible(tree, tmp_path):
+    """A second, independent build of two sets (a variant FMU built again, and the road) writes the same
+    _in.csv and _ref.csv, byte for byte: the references are the FMUs' output, not an accident of one run."""
+    from fmus.crosscheck import build_cross_check
+
+    build_cross_check(tmp_path, only={"HersController_lqr", "Road_random"})
+    for model in ("HersController_lqr", "Road_random"):
+        for suffix in ("_ref.csv", "_in.csv", "_ref.opt"):
+            first, again = model_dir(tree, model) / f"{model}{suffix}", model_dir(tmp_path, model) / f"{model}{suffix}"
+            if first.exists() or again.exists():
+                assert first.read_bytes() == again.read_bytes(), f"{model}{suffix} differs between two builds"
