@@ -1,10 +1,11 @@
 """fmus/HersSystem.fmu, the SSP as one container FMU (`python build_fmu.py --system`, fmus/system.py).
 
-The container is run by two hosts, fmpy.simulate_fmu and Ecos (ecospy, in this process, pinned to one
-core as tests/test_third_party.py does), and compared with cosim's Jacobi run of the same
+The container is run by fmpy.simulate_fmu, by Ecos (ecospy, in this process, pinned to one core as
+tests/test_third_party.py does) and by the ecos CLI (a native host: libpython preloaded), and compared
+with cosim's Jacobi run of the same
 HersSystem.ssp, same parameters, 1 s at h = 1 ms.  Tolerance: for each of the six outputs,
-max_k |container(t_k) - cosim(t_k)| <= 1e-9 max_k |cosim(t_k)|.  Measured: 0, bit for bit, in both
-hosts: the container steps Jacobi on t0 + k h like cosim (fmus/system.py).
+max_k |container(t_k) - cosim(t_k)| <= 1e-9 max_k |cosim(t_k)| (the CLI: its CSV's 6 decimals).  Measured:
+0, bit for bit, in fmpy and ecospy: the container steps Jacobi on t0 + k h like cosim (fmus/system.py).
 """
 import os
 import re
@@ -115,6 +116,27 @@ def test_container_in_ecos_matches_cosim_jacobi(built, cosim_jacobi, sandbox, sc
     assert list(tr["step"]) == list(range(N + 1))
     diffs = _agreement({s: tr[f"HersSystem.{s}"] for s in OUTPUTS}, cosim_jacobi(scenario))
     assert all(d == 0.0 for d, _ in diffs.values()), diffs
+
+
+def test_container_in_the_ecos_cli_with_libpython_preload(built, cosim_jacobi, sandbox):
+    """A native host: ``LD_PRELOAD=libpython taskset -c 0 ecos simulate`` on the one-component SSP, the
+    parameters as an inline SSD ParameterSet (``--parameterSet scenario``). The CLI writes 6 decimals
+    (``%f``) and its row at t_k before the step from t_k, so rows 0..n-1 agree to 5e-7."""
+    from cosim.ssp import write_system_ssp
+
+    ssp = write_system_ssp(sandbox.work / "container.ssp", {"HersSystem": built / "HersSystem.fmu"}, connections=[],
+                           name="HersSystemContainer")
+    system = M.with_parameter_set(ssp, sandbox.work / "HersSystemContainer", {"HersSystem": _container_values("random-lqr")})
+    binaries = M.ecos_binaries(sandbox.work / "bin")
+    run = M.run_ecos_cli(system, H, T, sandbox.work / "run", binaries["ecos"].parent, preload=True, pin=True,
+                         extra=("--parameterSet", "scenario"))
+    assert run.returncode == 0, run.stderr[-2000:]
+    tr = M.read_ecos_csv(run.csv, H)
+    assert list(tr["step"]) == list(range(N))
+    ref = cosim_jacobi("random-lqr")
+    for s in OUTPUTS:
+        assert np.max(np.abs(tr[f"HersSystem.{s}"] - ref[s][:N])) <= 5.0000001e-7 + 1e-12 * np.max(np.abs(ref[s])), s
+    assert np.max(np.abs(tr["HersSystem.HersController.F"])) > 100.0  # it really ran
 
 
 def test_container_declares_the_parameters_and_outputs(built):
