@@ -3,6 +3,8 @@
     python build_fmu.py                      # fmus/HersController.fmu, QuarterCar.fmu, Road.fmu,
                                              # HersSystem.ssp and HersSystemPlain.ssp
     python build_fmu.py --out DIR Road       # only the named FMUs, into DIR
+    python build_fmu.py --cross-check        # also the FMI cross-check reference sets, fmus/cross-check/
+    python build_fmu.py --system             # also fmus/HersSystem.fmu, the SSP as one container FMU
 
 HersSystem.ssp connects every signal of docs/interface.md (the implicit coupling and the measured
 signals too); HersSystemPlain.ssp only the minimal contract, for swapping a vendor block into a
@@ -25,6 +27,10 @@ def parser():
     ap.add_argument("names", nargs="*", metavar="NAME", help=f"FMUs to build (default: all of {', '.join(MODELS)})")
     ap.add_argument("--out", default=str(ROOT / "fmus"), help="output folder (default: fmus/)")
     ap.add_argument("--no-guard", action="store_true", help="skip the native guard (debugging only)")
+    ap.add_argument("--cross-check", action="store_true",
+                    help="write the FMI cross-check reference sets into OUT/cross-check/ (fmus/crosscheck.py)")
+    ap.add_argument("--system", action="store_true",
+                    help="build OUT/HersSystem.fmu from OUT/HersSystem.ssp with fmucontainer (fmus/system.py)")
     return ap
 
 
@@ -45,7 +51,15 @@ def main(argv=None):
             fmus = {n: out / f"{n}.fmu" for n in MODELS}
             for ssp in (write_system_ssp(out / "HersSystem.ssp", fmus), write_minimal_ssp(out / "HersSystemPlain.ssp", fmus)):
                 print(f"built {ssp} ({ssp.stat().st_size / 1024:.0f} kB)")
-    except BuildError as e:
+        if args.cross_check:
+            from fmus.crosscheck import build_cross_check
+            for d in build_cross_check(out / "cross-check", fmu_dir=out):
+                print(f"built {d}")
+        if args.system:
+            from fmus.system import build_system
+            fmu = build_system(out / "HersSystem.ssp", out / "HersSystem.fmu")
+            print(f"built {fmu} ({fmu.stat().st_size / 1024:.0f} kB)")
+    except (BuildError, RuntimeError, FileNotFoundError) as e:
         print(f"build_fmu.py: {e}", file=sys.stderr)
         return 1
     return 0

@@ -232,11 +232,11 @@ class Master:
 
     def _table_feed(self):
         """feed(k) writes every table input's value at t_k into the buffer its unit's exchange reads."""
-        if not self.tables:
-            return lambda k: None
         time = self.t0 + self.h * np.arange(self.n + 1)
         columns = [np.interp(time, np.asarray(t_tab, dtype=float), np.asarray(values[name], dtype=float))
                    for t_tab, values in self.tables.values() for name in values]
+        if not columns:  # no table, or an FMU without inputs (a road) replayed on time alone
+            return lambda k: None
         rows = np.ascontiguousarray(np.column_stack(columns))
         buf, nbytes = self._table_buf, rows.shape[1] * 8
 
