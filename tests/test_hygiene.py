@@ -56,3 +56,17 @@ def test_only_the_repair_registers_fmpys_global_logger_proxy():
         text = path.read_text()
         if "addLoggerProxy(" in text:
             assert path.name == "workarounds.py" and text.count("addLoggerProxy(") == 1, path
+
+
+def test_no_tracker_issue_numbers_in_code_docs_or_tests():
+    """The code and docs speak of the project, not of a tracker that is not in the repository."""
+    import re
+    pattern = re.compile(r"\bissues? [0-9]", re.IGNORECASE)
+    found = []
+    for folder in ("hers_fmu", "fmus", "cosim", "docs", "tests", "benchmarks"):
+        for path in (ROOT / folder).rglob("*"):
+            if path.suffix in (".py", ".md", ".toml", ".c", ".h") and path.is_file():
+                for n, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
+                    if pattern.search(line) and path.name != "test_hygiene.py":
+                        found.append(f"{path.relative_to(ROOT)}:{n}")
+    assert not found, f"tracker issue numbers in: {', '.join(found)}"
