@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from cosim.master import Master
+from tests.support import masters
 from cosim.ssp import PLAIN_CONNECTIONS, read_ssp
 from hers_fmu.road import Road, RoadParams
 from hers_fmu.simulate import simulate
@@ -74,8 +75,6 @@ def test_plain_coupling_diverges_where_the_implicit_one_holds(fmu_dir):
 @pytest.mark.parametrize("h", sorted(GOAL))
 def test_third_party_master_libcosim(fmu_dir, tmp_path, h):
     """The same SSP, unchanged, in libcosim (fixed-step Jacobi): within the goal too."""
-    masters = pytest.importorskip("masters")
-    pytest.importorskip("libcosimpy")
     road, _, t_end = CASES["random"]
     values = {"Road": road, "HersController": {"controller": 1}}
     tr = masters.run_libcosim(fmu_dir / "HersSystem.ssp", h, t_end, values, signals=["QuarterCar.z2ddot"],
