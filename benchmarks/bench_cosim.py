@@ -1,4 +1,4 @@
-"""Step cost and coupling error of the co-simulation, side by side (issue 6, issue 9).
+"""Step cost and coupling error of the co-simulation, side by side (docs/performance.md).
 
     python benchmarks/bench_cosim.py [--json PATH] [--seconds 20] [--quick] [--skip-accuracy] [--plot PNG]
 
@@ -24,7 +24,6 @@ This is a benchmark: it prints figures and asserts nothing.
 import argparse
 import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -34,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
+sys.path.insert(0, str(ROOT))
 
 VALUES = {"Road": {"profile": 2, "Gq": 256e-6, "v0": 20.0, "seed": 1}, "HersController": {"controller": 1}}
 LAWS = {"passive": 0, "npc": 1, "skyhook": 2}
@@ -67,10 +66,10 @@ def call_floor(ssp_dir):
     """us per fmi2GetReal / fmi2DoStep call into the Road FMU of `ssp_dir` (pythonfmu or native), through ctypes."""
     import ctypes
 
-    from cosim.master import FmuCache, _Unit, make_callbacks  # noqa: F401
+    from cosim.fmu import FmuCache, FmuUnit
     cache = FmuCache()
     md, unzip = cache.get(Path(ssp_dir) / "Road.fmu")
-    u = _Unit("Road", md, unzip, [])
+    u = FmuUnit("Road", md, unzip, [])
     u.slave.instantiate(callbacks=u._cb)
     u.slave.setupExperiment(startTime=0.0)
     u.slave.enterInitializationMode()
@@ -207,7 +206,7 @@ def main(argv=None):
     with tempfile.TemporaryDirectory(prefix="bench_cosim_") as tmp:
         ssp = build(tmp)
         from cosim.master import FmuCache
-        import masters
+        from tests.support import masters
         masters.defuse_pythonfmu_exit()
         cache = FmuCache()
         us = {}

@@ -1,4 +1,4 @@
-"""Cost of the native FMUs with no Python anywhere: tests/native_host.c runs the three native FMUs of
+"""Cost of the native FMUs with no Python anywhere: tests/support/native_host.c runs the three native FMUs of
 HersSystem.ssp (all 45 connections, cosim's Gauss-Seidel scheme) on the random road with NPC.
 
     python benchmarks/bench_native.py [--seconds 20] [--repeat 5]
@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
+sys.path[:0] = [str(ROOT)]
 
 VALUES = {"Road": {"profile": 2, "Gq": 256e-6, "v0": 20.0, "seed": 1}, "HersController": {"controller": 1}}
 
@@ -26,13 +26,13 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args(argv)
     from fmus.guard.guard import find_fmi2_headers
-    from test_native_fmus import _plan
+    from tests.fmus.test_native_fmus import _plan
     with tempfile.TemporaryDirectory(prefix="bench_native_") as tmp:
         tmp = Path(tmp)
         subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--native", "--out", str(tmp / "fmus")],
                        check=True, capture_output=True)
         exe = tmp / "native_host"
-        subprocess.run(["gcc", "-std=c99", "-O2", f"-I{find_fmi2_headers()}", str(ROOT / "tests" / "native_host.c"),
+        subprocess.run(["gcc", "-std=c99", "-O2", f"-I{find_fmi2_headers()}", str(ROOT / "tests" / "support" / "native_host.c"),
                         "-o", str(exe), "-ldl"], check=True)
         work = tmp / "ssp"
         work.mkdir()

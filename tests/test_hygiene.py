@@ -6,7 +6,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-STEP_PATH = ["errors", "hesa", "control", "vehicle", "road", "__init__"]
+STEP_PATH = ["errors", "constants", "quantity", "hesa", "damper", "control", "vehicle", "road", "__init__"]
+#: What cosim may import of hers_fmu: the analysis of result columns, and the shared constants (data only).
+COSIM_MAY_IMPORT = ("hers_fmu", "hers_fmu.metrics", "hers_fmu.constants")
 
 
 def _imports(path):
@@ -34,18 +36,37 @@ def test_hers_fmu_knows_nothing_of_fmi():
             assert not name.startswith(("fmpy", "pythonfmu", "cosim", "fmus")), f"{path.name} imports {name}"
 
 
-def test_cosim_uses_only_the_metrics_of_hers_fmu():
-    for path in (ROOT / "cosim").glob("*.py"):
+def test_cosim_reaches_the_physics_only_through_the_fmus():
+    for path in (ROOT / "cosim").rglob("*.py"):
         for name, _ in _imports(path):
             if name.startswith("hers_fmu"):
-                assert name == "hers_fmu" or name == "hers_fmu.metrics", f"{path.name} imports {name}"
+                assert name in COSIM_MAY_IMPORT, f"{path.name} imports {name}"
+
+
+def test_the_shared_constants_are_data_only():
+    """hers_fmu.constants may be imported by cosim because it holds numbers, not physics."""
+    assert list(_imports(ROOT / "hers_fmu" / "constants.py")) == []
 
 
 def test_only_the_repair_registers_fmpys_global_logger_proxy():
     """fmpy.logging.addLoggerProxy keeps one process-global callback that dangles once freed."""
-    for path in list(ROOT.glob("cosim/*.py")) + list(ROOT.glob("tests/*.py")) + list(ROOT.glob("benchmarks/*.py")):
+    for path in list(ROOT.glob("cosim/**/*.py")) + list(ROOT.glob("tests/**/*.py")) + list(ROOT.glob("benchmarks/*.py")):
         if path.name == "test_hygiene.py":
             continue
         text = path.read_text()
         if "addLoggerProxy(" in text:
-            assert path.name == "master.py" and text.count("addLoggerProxy(") == 1, path
+            assert path.name == "workarounds.py" and text.count("addLoggerProxy(") == 1, path
+
+
+def test_no_tracker_issue_numbers_in_code_docs_or_tests():
+    """The code and docs speak of the project, not of a tracker that is not in the repository."""
+    import re
+    pattern = re.compile(r"\bissues? [0-9]", re.IGNORECASE)
+    found = []
+    for folder in ("hers_fmu", "fmus", "cosim", "docs", "tests", "benchmarks"):
+        for path in (ROOT / folder).rglob("*"):
+            if path.suffix in (".py", ".md", ".toml", ".c", ".h") and path.is_file():
+                for n, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
+                    if pattern.search(line) and path.name != "test_hygiene.py":
+                        found.append(f"{path.relative_to(ROOT)}:{n}")
+    assert not found, f"tracker issue numbers in: {', '.join(found)}"

@@ -35,7 +35,6 @@ from fmus.native import interface as I
 HERE = Path(__file__).resolve().parent
 SRC = HERE / "src"
 GUARD_SOURCE = HERE.parent / "guard" / "fmi2guard.c"
-LICENSE = HERE / "LICENSE.txt"
 
 __all__ = ["build_native", "build_all_native", "NATIVE_DIR", "source_files", "COMPILE_FLAGS"]
 
@@ -123,7 +122,7 @@ table{{border-collapse:collapse}}</style>
 </head><body>
 <h1>{html.escape(iface.name)}: native FMI {fmi_version}.0 co-simulation FMU</h1>
 <p>{html.escape(iface.description)}</p>
-<p>Part of hers-fmu (MIT licence, <a href="licenses/LICENSE.txt">licenses/LICENSE.txt</a>). This FMU is a C99
+<p>Part of hers-fmu (MIT licence, <a href="licenses/hers-fmu.txt">licenses/hers-fmu.txt</a>). This FMU is a C99
 implementation of the same model as the pythonfmu build of hers-fmu: the same variables, value references,
 units, ranges and start values, the same numbers (tested to 1e-12 and bit for bit where the operations are the
 same) and the same error messages. It needs no Python: the binary ({html.escape(platform)}) uses only libc and
@@ -144,6 +143,35 @@ since reordered floating-point operations would change the results.</p>
 {chr(10).join(rows)}
 </table></body></html>
 """
+
+
+def _headers_notice(fmi_version: int) -> str:
+    """The copyright and 2-Clause BSD notice of the FMI headers the binary is compiled against."""
+    if fmi_version == 2:
+        from fmus.licenses import fmi2_headers_notice
+        return fmi2_headers_notice()
+    from fmus.licenses import LicenseError
+    header = _fmi_headers(3) / "fmi3Functions.h"
+    text = header.read_text(encoding="utf-8", errors="replace")
+    start = text.find("Copyright")
+    end = text.find("*/", start)
+    if start < 0 or end < 0 or "BSD" not in text[start:end]:
+        raise LicenseError(f"no copyright notice with the BSD licence found in {header}")
+    return text[start:end].rstrip() + "\n"
+
+
+def licenses(fmi_version: int) -> dict:
+    """{file name: text} of documentation/licenses/: the project's MIT licence (every source in the FMU is
+    hers-fmu's) and the notice of the FMI headers the binary is compiled against."""
+    from fmus.licenses import project_license
+    headers = f"fmi{fmi_version}-headers.txt"
+    readme = "\n".join([
+        "Licences of the parts of this FMU", "=================================", "",
+        "This FMU is distributed under the MIT licence of hers-fmu (hers-fmu.txt): every file under sources/, the",
+        "binary compiled from them, the model description and the documentation.", "",
+        f"{headers}", f"    FMI {fmi_version}.0 headers, Modelica Association (2-Clause BSD)",
+        "    covers: the binary is compiled against them (they are not in sources/: the importer provides them)", ""])
+    return {"hers-fmu.txt": project_license(), headers: _headers_notice(fmi_version), "README.txt": readme}
 
 
 def _compile(stage: Path, out: Path, fmi_version: int) -> None:
@@ -190,7 +218,8 @@ def build_native(name: str, out_dir, fmi_version: int = 2, iface: I.Interface | 
         doc = root / "documentation"
         (doc / "licenses").mkdir(parents=True)
         (doc / "index.html").write_text(_documentation(iface, fmi_version, guid), encoding="utf-8")
-        shutil.copy2(LICENSE, doc / "licenses" / "LICENSE.txt")
+        for fname, text in licenses(fmi_version).items():
+            (doc / "licenses" / fname).write_text(text, encoding="utf-8")
         tmp_fmu = Path(tmp) / f"{name}.fmu"
         with zipfile.ZipFile(tmp_fmu, "w", zipfile.ZIP_DEFLATED) as z:
             for f in sorted(p for p in root.rglob("*") if p.is_file()):

@@ -39,9 +39,16 @@ __all__ = ["Variable", "Interface", "describe", "model_interface_header", "fmi2_
 
 #: hers_fmu constants the C code of a model uses, C name -> "module.attribute" (read at generation time).
 CONSTANTS = {
-    "HersController": {"HERS_N_TABLE": "hers_fmu.hesa.N_TABLE"},
-    "QuarterCar": {"HERS_MAX_SUBSTEPS": "hers_fmu.vehicle.MAX_SUBSTEPS", "HERS_N_TABLE": "hers_fmu.hesa.N_TABLE"},
+    "HersController": {"HERS_N_TABLE": "hers_fmu.constants.N_TABLE"},
+    "QuarterCar": {"HERS_MAX_SUBSTEPS": "hers_fmu.vehicle.MAX_SUBSTEPS", "HERS_N_TABLE": "hers_fmu.constants.N_TABLE"},
     "Road": {"HERS_MAX_ADVANCE": "hers_fmu.road.MAX_ADVANCE"},
+}
+#: The hers_fmu dataclasses each model's configure builds from its variables (HersSlave.values_of): their
+#: declared fields, in order, become FIELDS_<Class> (the value references the C check_fields goes through).
+DATACLASSES = {
+    "HersController": ("hers_fmu.damper.DamperParams", "hers_fmu.hesa.HesaParams", "hers_fmu.control.ControllerParams"),
+    "QuarterCar": ("hers_fmu.vehicle.QuarterCarParams", "hers_fmu.vehicle.InitialState", "hers_fmu.vehicle.SolverParams"),
+    "Road": ("hers_fmu.road.RoadParams",),
 }
 #: Directional derivatives a native FMU provides: unknown -> knowns.  HersController gives dF/dvd, the slope
 #: of the damper force at the held current (the same number as its dF_dvd output); see fmus/native/README.md.
@@ -82,6 +89,7 @@ class Interface:
     why_not: str            # the slave's reason not to step before initialization
     constants: dict
     description: str
+    dataclasses: dict = field(default_factory=dict)   # class name -> its declared field names
 
     def by_name(self, name):
         return next(v for v in self.variables if v.name == name)
@@ -94,6 +102,7 @@ class Interface:
                            v.positive, repr(v.value), v.description, repr(v.allowed),
                            sorted(v.messages.items()))).encode())
         h.update(repr(sorted(self.constants.items())).encode())
+        h.update(repr(sorted(self.dataclasses.items())).encode())
         return h.hexdigest()
 
 
@@ -137,9 +146,10 @@ def _messages(slave, name, kind, lo, hi, positive):
             if hi is not None:
                 candidates += [float(hi) + abs(float(hi)) + 1.0]
             for x in candidates:
-                if (lo is not None and x < lo) or (hi is not None and x > hi):
+                outside = (lo is not None and x < lo) or (hi is not None and x > hi)
+                if outside and not (positive and x <= 0.0):  # the range rule, not the positive one
                     msg = slave.check(name, x)
-                    if msg and " must be in " in msg:
+                    if msg:
                         out["range"] = _split(msg, repr(x), name, "range")
                         break
             if "range" not in out:
@@ -174,8 +184,14 @@ def describe(model: str) -> Interface:
     for cname, dotted in CONSTANTS.get(model, {}).items():
         mod, attr = dotted.rsplit(".", 1)
         constants[cname] = getattr(importlib.import_module(mod), attr)
+    from hers_fmu.quantity import quantities
+    dataclasses = {}
+    for dotted in DATACLASSES.get(model, ()):
+        mod, attr = dotted.rsplit(".", 1)
+        dataclasses[attr] = [n for n, _ in quantities(getattr(importlib.import_module(mod), attr))]
     return Interface(name=model, script=script, variables=variables, xml=xml, why_not=_why_not(slave),
-                     constants=constants, description=getattr(cls, "description", "") or "")
+                     constants=constants, description=getattr(cls, "description", "") or "",
+                     dataclasses=dataclasses)
 
 
 def _why_not(slave) -> str:
@@ -279,6 +295,11 @@ def model_interface_header(iface: Interface, guid: str) -> str:
         lines.append(f"#define N_{b} {len(members)}")
         lines.append(f"static const size_t SEQ_{b}[N_{b}] = {{"
                      + ", ".join(f"offsetof(ModelVariables, {_c_ident(m.name)})" for m in members) + "};")
+    lines.append("")
+    for cls, names in iface.dataclasses.items():
+        lines.append(f"#define N_FIELDS_{cls} {len(names)}")
+        lines.append(f"static const uint32_t FIELDS_{cls}[N_FIELDS_{cls}] = {{"
+                     + ", ".join(f"vr_{_c_ident(n)}" for n in names) + "};")
     lines.append("")
     for cname, value in iface.constants.items():
         if isinstance(value, bool) or not isinstance(value, (int, float)):

@@ -71,43 +71,14 @@ static double slope_comp_fit(const Hesa *p) { return p->comp_a1 - 2.0 * p->comp_
 static double slope_ext_fit(const Hesa *p) { return p->ext_a1 + 2.0 * p->ext_a2 * p->v_fit; }
 
 /* HesaParams.__post_init__ (c_comp and c_ext are always given by the FMU) */
-static int hesa_init(Hesa *p, PyErr *e) {
-    struct {
-        const char *name;
-        double value;
-    } fields[17];
-    static const char *const positive[] = {"v_blend", "piston_area", "rod_area", "q_m", "k_gen"};
-    const double pos_values[5] = {p->v_blend, p->piston_area, p->rod_area, p->q_m, p->k_gen};
+static int hesa_init(Hesa *p, const Slave *S, PyErr *e) {
     double vb, side_quad[2], side_lin[2];
     static const char *const side_name[2] = {"compression", "extension"};
     int i;
     PyStr m;
     if (check_positive("v_blend", p->v_blend, "m/s", e)) return -1;
     vb = p->v_blend;
-    fields[0].name = "comp_a2", fields[0].value = p->comp_a2;
-    fields[1].name = "comp_a1", fields[1].value = p->comp_a1;
-    fields[2].name = "comp_a0", fields[2].value = p->comp_a0;
-    fields[3].name = "c_comp", fields[3].value = p->c_comp;
-    fields[4].name = "c_ext", fields[4].value = p->c_ext;
-    fields[5].name = "ext_a2", fields[5].value = p->ext_a2;
-    fields[6].name = "ext_a1", fields[6].value = p->ext_a1;
-    fields[7].name = "ext_a0", fields[7].value = p->ext_a0;
-    fields[8].name = "v_blend", fields[8].value = p->v_blend;
-    fields[9].name = "v_fit", fields[9].value = p->v_fit;
-    fields[10].name = "piston_area", fields[10].value = p->piston_area;
-    fields[11].name = "rod_area", fields[11].value = p->rod_area;
-    fields[12].name = "q_m", fields[12].value = p->q_m;
-    fields[13].name = "eta_m", fields[13].value = p->eta_m;
-    fields[14].name = "eta_v", fields[14].value = p->eta_v;
-    fields[15].name = "k_gen", fields[15].value = p->k_gen;
-    fields[16].name = "r_int", fields[16].value = p->r_int;
-    for (i = 0; i < 17; i++)
-        if (check_finite(fields[i].name, fields[i].value, "", e)) return -1;
-    for (i = 0; i < 5; i++)
-        if (check_positive(positive[i], pos_values[i], "", e)) return -1;
-    if (check_range("eta_m", p->eta_m, 1e-6, 1.0, "", e)) return -1;
-    if (check_range("eta_v", p->eta_v, 1e-6, 1.0, "", e)) return -1;
-    if (check_range("r_int", p->r_int, 0.0, HUGE_VAL, "Ohm", e)) return -1;
+    if (slave_check_fields(S, FIELDS_HesaParams, N_FIELDS_HesaParams, e)) return -1;
     if (p->rod_area >= p->piston_area) {
         m = py_raise(e, PY_HERS_VALUE_ERROR);
         ps_cat(&m, "rod_area must be < piston_area (");
@@ -148,7 +119,7 @@ static int hesa_init(Hesa *p, PyErr *e) {
             return -1;
         }
     }
-    if (p->c_comp <= 0 || p->c_ext <= 0 || slope_comp_fit(p) <= 0 || slope_ext_fit(p) <= 0)
+    if (slope_comp_fit(p) <= 0 || slope_ext_fit(p) <= 0)
         return py_raise_text(e, PY_HERS_VALUE_ERROR, "Eq. 19 fit must have a positive slope dF_d/dvd on [-v_fit, v_fit]");
     if (py_div(2.0 * PY_PI * p->k_gen, p->q_m * p->eta_m, &p->G, e)) return -1;
     p->annulus_area = p->piston_area - p->rod_area;
@@ -255,33 +226,10 @@ static int measurement_validate(const Measurement *m, PyErr *e) {
     return 0;
 }
 
-/* ControllerParams.__post_init__ */
-static int ctrl_init(const Ctrl *c, PyErr *e) {
-    const double f[15] = {c->I_passive, c->I_max, c->c_sky, c->alpha, c->k_s, c->c_gnd, c->c_hyb, c->alpha_hyb,
-                          c->f_cross, c->k_t, c->lqr_fd, c->lqr_z2dot, c->lqr_tire, c->lqr_z1dot, c->w_harvest};
-    static const char *const names[15] = {"I_passive", "I_max", "c_sky", "alpha", "k_s", "c_gnd", "c_hyb",
-                                          "alpha_hyb", "f_cross", "k_t", "lqr_fd", "lqr_z2dot", "lqr_tire",
-                                          "lqr_z1dot", "w_harvest"};
-    int i;
-    PyStr m;
-    for (i = 0; i < 15; i++)
-        if (check_finite(names[i], f[i], "", e)) return -1;
-    if (check_range("I_max", c->I_max, 0.0, HUGE_VAL, "A", e) ||
-        check_range("I_passive", c->I_passive, 0.0, c->I_max, "A", e) ||
-        check_range("c_sky", c->c_sky, 0.0, HUGE_VAL, "N s/m", e) || check_range("alpha", c->alpha, 0.0, 1.0, "", e) ||
-        check_range("k_s", c->k_s, 0.0, HUGE_VAL, "N/m", e) || check_range("c_gnd", c->c_gnd, 0.0, HUGE_VAL, "N s/m", e) ||
-        check_range("c_hyb", c->c_hyb, 0.0, HUGE_VAL, "N s/m", e) ||
-        check_range("alpha_hyb", c->alpha_hyb, 0.0, 1.0, "", e) ||
-        check_range("f_cross", c->f_cross, 0.0, HUGE_VAL, "Hz", e))
-        return -1;
-    if (!(c->k_t > 0.0)) {
-        m = py_raise(e, PY_HERS_VALUE_ERROR);
-        ps_cat(&m, "k_t must be > 0 but was ");
-        ps_repr(&m, c->k_t);
-        ps_cat(&m, " (N/m)");
-        return -1;
-    }
-    return check_range("w_harvest", c->w_harvest, 0.0, 1.0, "", e);
+/* ControllerParams.__post_init__: the declared fields, then the one range that depends on another field */
+static int ctrl_init(const Ctrl *c, const Slave *S, PyErr *e) {
+    if (slave_check_fields(S, FIELDS_ControllerParams, N_FIELDS_ControllerParams, e)) return -1;
+    return check_range("I_passive", c->I_passive, 0.0, c->I_max, "A", e);
 }
 
 typedef double Law(const Measurement *m, const Ctrl *c, const Hesa *h);
@@ -469,12 +417,13 @@ int model_configure(Slave *S, PyErr *e) {
     h->c_ext = v->c_ext, h->ext_a2 = v->ext_a2, h->ext_a1 = v->ext_a1, h->ext_a0 = v->ext_a0;
     h->v_blend = v->v_blend, h->v_fit = v->v_fit, h->piston_area = v->piston_area, h->rod_area = v->rod_area;
     h->q_m = v->q_m, h->eta_m = v->eta_m, h->eta_v = v->eta_v, h->k_gen = v->k_gen, h->r_int = v->r_int;
-    if (hesa_init(h, e)) return -1;
+    if (slave_check_fields(S, FIELDS_DamperParams, N_FIELDS_DamperParams, e)) return -1; /* values_of(DamperParams) */
+    if (hesa_init(h, S, e)) return -1;
     c->I_passive = v->I_passive, c->I_max = v->I_max, c->c_sky = v->c_sky, c->alpha = v->alpha;
     c->k_s = v->k_s, c->c_gnd = v->c_gnd, c->c_hyb = v->c_hyb, c->alpha_hyb = v->alpha_hyb;
     c->f_cross = v->f_cross, c->k_t = v->k_t, c->lqr_fd = v->lqr_fd, c->lqr_z2dot = v->lqr_z2dot;
     c->lqr_tire = v->lqr_tire, c->lqr_z1dot = v->lqr_z1dot, c->w_harvest = v->w_harvest;
-    if (ctrl_init(c, e)) return -1;
+    if (ctrl_init(c, S, e)) return -1;
     d->law = v->controller; /* law_name(controller): the setter admits only registered ids */
     table_breakpoints(h, d->table_vd);
     for (j = 0; j < HERS_N_TABLE; j++) {

@@ -63,7 +63,7 @@ static int read_table(const ModelVariables *v, double vs[HERS_N_TABLE], double f
     if (!any) return 0;
     for (j = 0; j + 1 < HERS_N_TABLE; j++) {
         if (vs[j + 1] <= vs[j]) {
-            PyStr m = py_raise(e, PY_VALUE_ERROR);
+            PyStr m = py_raise(e, PY_VALUE_ERROR); /* QuarterCar._table raises a plain ValueError */
             int k;
             ps_cat(&m, "fv_vd_1..fv_vd_");
             ps_long(&m, HERS_N_TABLE);
@@ -93,29 +93,6 @@ static void publish(ModelVariables *v, const double x[4], double a2, double a1, 
     v->F_tire = v->k_t * (x[2] - q);
 }
 
-/* QuarterCarParams.__post_init__ */
-static int check_params(const ModelDerived *p, PyErr *e) {
-    const char *const names[4] = {"m_b", "m_w", "k_s", "k_t"};
-    const char *const units[4] = {"kg", "kg", "N/m", "N/m"};
-    const double values[4] = {p->m_b, p->m_w, p->k_s, p->k_t};
-    int i;
-    for (i = 0; i < 4; i++) {
-        PyStr m;
-        const char *rule;
-        if (isfinite(values[i]) && values[i] > 0.0) continue;
-        rule = isfinite(values[i]) ? " must be > 0 but was " : " must be finite but was ";
-        m = py_raise(e, PY_HERS_VALUE_ERROR);
-        ps_cat(&m, names[i]);
-        ps_cat(&m, rule);
-        ps_repr(&m, values[i]);
-        ps_cat(&m, " (");
-        ps_cat(&m, units[i]);
-        ps_cat(&m, ")");
-        return -1;
-    }
-    return 0;
-}
-
 void model_init_hidden(ModelHidden *h) { h->none = 0; }
 
 int model_hidden_problem(const SlaveState *st, PyStr *why) {
@@ -124,14 +101,15 @@ int model_hidden_problem(const SlaveState *st, PyStr *why) {
     return 0;
 }
 
-/* QuarterCar.configure */
+/* QuarterCar.configure: values_of(QuarterCarParams) */
 int model_configure(Slave *S, PyErr *e) {
     ModelDerived *p = &S->s.d;
+    if (slave_check_fields(S, FIELDS_QuarterCarParams, N_FIELDS_QuarterCarParams, e)) return -1;
     p->m_b = S->s.v.m_b;
     p->m_w = S->s.v.m_w;
     p->k_s = S->s.v.k_s;
     p->k_t = S->s.v.k_t;
-    return check_params(p, e);
+    return 0;
 }
 
 /* QuarterCar.update_outputs: the plant at its initial state, the accelerations for the present inputs */
@@ -140,6 +118,7 @@ int model_update_outputs(Slave *S, PyErr *e) {
     const ModelDerived *p = &S->s.d;
     double x[4], vs[HERS_N_TABLE], fs[HERS_N_TABLE], force, f_s;
     int table;
+    if (slave_check_fields(S, FIELDS_InitialState, N_FIELDS_InitialState, e)) return -1; /* values_of(InitialState) */
     x[0] = v->z2_0;
     x[1] = v->z2dot_0;
     x[2] = v->z1_0;
@@ -185,7 +164,7 @@ int model_step(Slave *S, double t, double h, PyErr *e) {
     if (py_ceil(h / h_sub_max - 1e-9, &n_steps, e)) return -1;
     if (n_steps < 1.0) n_steps = 1.0;
     if (n_steps > (double)HERS_MAX_SUBSTEPS) {
-        PyStr m = py_raise(e, PY_VALUE_ERROR);
+        PyStr m = py_raise(e, PY_HERS_VALUE_ERROR);
         ps_cat(&m, "a step of h = ");
         ps_repr(&m, h);
         ps_cat(&m, " s needs ");

@@ -12,55 +12,6 @@
 
 #define PY_PI 3.141592653589793 /* math.pi */
 
-/* hers_fmu.errors, with the units road.py passes */
-static int raise_named(PyErr *e, const char *name, const char *rule, double x, const char *unit) {
-    PyStr m = py_raise(e, PY_HERS_VALUE_ERROR);
-    ps_cat(&m, name);
-    ps_cat(&m, rule);
-    ps_repr(&m, x);
-    if (unit[0]) {
-        ps_cat(&m, " (");
-        ps_cat(&m, unit);
-        ps_cat(&m, ")");
-    }
-    return -1;
-}
-
-/* RoadParams.__post_init__ (the FMU's setters have admitted the profile and the seed already) */
-static int check_params(const ModelDerived *p, PyErr *e) {
-    const char *const finite_names[13] = {"a", "l", "v0", "Gq", "f0", "n0", "dt_grid", "amplitude", "frequency",
-                                          "f_end", "sweep_time", "width", "t_start"};
-    const double finite_values[13] = {p->a, p->l, p->v0, p->Gq, p->f0, p->n0, p->dt_grid, p->amplitude,
-                                      p->frequency, p->f_end, p->sweep_time, p->width, p->t_start};
-    const char *const pos_names[8] = {"l", "v0", "n0", "dt_grid", "frequency", "f_end", "sweep_time", "width"};
-    const char *const pos_units[8] = {"m", "m/s", "1/m", "s", "Hz", "Hz", "s", "s"};
-    const double pos_values[8] = {p->l, p->v0, p->n0, p->dt_grid, p->frequency, p->f_end, p->sweep_time,
-                                  p->width};
-    int i;
-    PyStr m;
-    for (i = 0; i < 13; i++)
-        if (!isfinite(finite_values[i])) return raise_named(e, finite_names[i], " must be finite but was ",
-                                                            finite_values[i], "");
-    for (i = 0; i < 8; i++)
-        if (!(pos_values[i] > 0.0)) return raise_named(e, pos_names[i], " must be > 0 but was ", pos_values[i],
-                                                       pos_units[i]);
-    if (!(0.0 <= p->Gq)) {
-        m = py_raise(e, PY_HERS_VALUE_ERROR);
-        ps_cat(&m, "Gq must be in [0.0, inf] but was ");
-        ps_repr(&m, p->Gq);
-        ps_cat(&m, " (m^3)");
-        return -1;
-    }
-    if (!(0.0 <= p->f0)) {
-        m = py_raise(e, PY_HERS_VALUE_ERROR);
-        ps_cat(&m, "f0 must be in [0.0, inf] but was ");
-        ps_repr(&m, p->f0);
-        ps_cat(&m, " (Hz)");
-        return -1;
-    }
-    return 0;
-}
-
 /* random_road_sigma: the noise gain b of Eq. 43 */
 static int random_road_sigma(const ModelDerived *p, double *b, PyErr *e) {
     double root;
@@ -214,7 +165,7 @@ int model_hidden_problem(const SlaveState *st, PyStr *why) {
     return 1;
 }
 
-/* Road.configure: RoadParams (checked), then a new Road (which resets the generator) */
+/* Road.configure: values_of(RoadParams), then a new Road (which resets the generator) */
 int model_configure(Slave *S, PyErr *e) {
     const ModelVariables *v = &S->s.v;
     ModelDerived *p = &S->s.d;
@@ -222,7 +173,7 @@ int model_configure(Slave *S, PyErr *e) {
     p->a = v->a, p->l = v->l, p->v0 = v->v0, p->Gq = v->Gq, p->f0 = v->f0, p->n0 = v->n0;
     p->dt_grid = v->dt_grid, p->amplitude = v->amplitude, p->frequency = v->frequency, p->f_end = v->f_end;
     p->sweep_time = v->sweep_time, p->width = v->width, p->t_start = v->t_start;
-    if (check_params(p, e)) return -1;
+    if (slave_check_fields(S, FIELDS_RoadParams, N_FIELDS_RoadParams, e)) return -1; /* RoadParams.__post_init__ */
     return road_reset(p, &S->s.h, e);
 }
 

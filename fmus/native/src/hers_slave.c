@@ -66,6 +66,20 @@ int slave_check_integer(const HersVar *v, long long x, PyStr *msg) {
     return 1;
 }
 
+int slave_check_fields(const Slave *S, const uint32_t *vrs, int n, PyErr *e) {
+    int i;
+    for (i = 0; i < n; i++) {
+        const HersVar *v = slave_var(vrs[i]);
+        PyStr m = py_raise(e, PY_HERS_VALUE_ERROR);
+        if (v == NULL) continue;
+        if (v->type == HV_REAL && slave_check_real(v, *creal_at(&S->s.v, v), &m)) return -1;
+        if (v->type == HV_INTEGER && slave_check_integer(v, *cint_at(&S->s.v, v), &m)) return -1;
+    }
+    e->kind = PY_NO_ERROR;
+    e->msg[0] = '\0';
+    return 0;
+}
+
 /* ------------------------------------------------------------------------------ logging */
 void slave_log(Slave *S, int status, const char *message) {
     /* Fmi2Slave.log: category "logStatus<Status>", or "logAll" where no such category is declared */

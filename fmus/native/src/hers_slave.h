@@ -90,6 +90,10 @@ const HersVar *slave_var(uint32_t vr);
 /* HersSlave.check: 0 if allowed, else 1 with the message in msg */
 int slave_check_real(const HersVar *v, double x, PyStr *msg);
 int slave_check_integer(const HersVar *v, long long x, PyStr *msg);
+/* hers_fmu.quantity.check_fields over the variables `vrs` (a dataclass's declared fields, FIELDS_<Class> of
+ * model_interface.h): raise HersValueError with the first problem, in the words of the setters' check (in
+ * Python both are hers_fmu.quantity.problem); returns 0 or -1 */
+int slave_check_fields(const Slave *S, const uint32_t *vrs, int n, PyErr *e);
 /* set one variable as HersSlave's setters do (invalid values are logged at error and not set);
  * the value reference must be a variable of this type (the FMI layer checks it) */
 void slave_set_real(Slave *S, uint32_t vr, double x);

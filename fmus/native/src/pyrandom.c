@@ -1,7 +1,7 @@
 /*
  * pyrandom.c - MT19937 (Matsumoto & Nishimura 1998) as CPython's _random module runs it, and the
  * random() and gauss() of Lib/random.py.  Written from the published algorithm and CPython's
- * documented behaviour; tests/test_native_pyrandom.py checks it against Python draw for draw.
+ * documented behaviour; tests/fmus/test_native_pyfmt.py checks it against Python draw for draw.
  */
 #include "strict_fp.h"
 #include "pyrandom.h"
