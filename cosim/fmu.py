@@ -113,6 +113,14 @@ class FmuUnit:
         self.in_buf = (ctypes.c_double * self.n_in)()
         self.links = [(k, buf, j) for k, (_, buf, j) in enumerate(inputs)]
 
+    def place_outputs(self, pool, offset):
+        """Make this unit's Real outputs the slice ``pool[offset:offset + n_out]`` and its Booleans (as
+        doubles) the next ``n_bout`` values, so that fmi2GetReal writes where links and the recorder read."""
+        self.out_buf = (ctypes.c_double * self.n_out).from_buffer(pool, 8 * offset)
+        self.out_np = np.frombuffer(self.out_buf, dtype=np.float64)
+        self.pool, self.out_offset = pool, offset
+        self.bool_slots = [(j, offset + self.n_out + j) for j in range(self.n_bout)]
+
     def out_index(self, name):
         try:
             return self.out_names.index(name)

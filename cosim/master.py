@@ -33,6 +33,7 @@ from .errors import CosimInputError
 from .fmu import FMI_ERROR, FMI_WARNING, LOAD, STATUS, CosimError, FmuCache, FmuUnit
 from .recording import Result, finish, open_recorder
 from .ssp import System
+from .stepping import Pool, Stepper, runs
 from .workarounds import defuse_pythonfmu_exit, make_callbacks, repair_fmpy_logger
 
 # CosimError, FmuCache, LOAD, STATUS, Result and the workarounds are re-exported: callers import them from here
@@ -40,6 +41,8 @@ __all__ = ["Master", "replay", "ALGORITHMS", "CosimError", "FmuCache", "LOAD", "
            "make_callbacks", "repair_fmpy_logger", "defuse_pythonfmu_exit"]
 
 ALGORITHMS = ("gauss-seidel", "jacobi")
+#: Communication steps per call into the step loop: rows are handed to the recorder (and Ctrl-C is seen) in between.
+CHUNK = 1024
 
 
 class Master:
@@ -73,10 +76,15 @@ class Master:
         Inputs read from a table instead of a connection: component ->
         (times [s], {input name: values}), sampled by linear interpolation at
         every communication point (see `replay`).
+    kernel : bool
+        Step in the C kernel (cosim/stepper.c, compiled at first use) when it
+        can be built here; else, or with False, in the Python loop.  Both make
+        the same calls in the same order and give the same numbers bit for bit
+        (cosim.stepping); `stepper` says which one ran ("c" or "python").
     """
 
     def __init__(self, system, step, stop_time, start_time=0.0, algorithm="gauss-seidel", values=None,
-                 outputs=None, cache=None, stream="auto", block=4096, tables=None):
+                 outputs=None, cache=None, stream="auto", block=4096, tables=None, kernel=True):
         if algorithm not in ALGORITHMS:
             raise CosimInputError(f"algorithm must be one of {', '.join(ALGORITHMS)} but was {algorithm!r}")
         if not (step > 0 and math.isfinite(step)):
@@ -93,6 +101,7 @@ class Master:
         self.stream, self.block = stream, int(block)
         self.tables = tables or {}
         self.coupling = None  # cosim.contract.Coupling of the last run: the connections used and those dropped
+        self.kernel, self.stepper = kernel, None
 
     def run(self):
         """Run to the end and return a `Result`.
@@ -148,21 +157,23 @@ class Master:
             warnings.warn(f"{self.system.name}: {self.coupling.message()}", CouplingWarning, stacklevel=3)
 
     def _wire(self, units):
+        names = [(comp, name) for comp, (_, values) in self.tables.items() for name in values]
+        # every output in one pool (cosim.stepping): fmi2GetReal writes where links and the recorder read
+        self._pool = pool = Pool(units, len(names))
         inputs = {n: [] for n in units}
         for c in self.coupling.connections:
             if c.start not in units or c.end not in units:
                 raise CosimInputError(f"connection {c.start}.{c.start_connector} -> {c.end}.{c.end_connector}: "
                                f"unknown component")
             src = units[c.start]
-            inputs[c.end].append((c.end_connector, src.out_buf, src.out_index(c.start_connector)))
-        names = [(comp, name) for comp, (_, values) in self.tables.items() for name in values]
-        self._table_buf = (ctypes.c_double * len(names))()
+            inputs[c.end].append((c.end_connector, pool.buf, pool.source(src, src.out_index(c.start_connector))))
         for j, (comp, name) in enumerate(names):
             if comp not in units:
                 raise CosimInputError(f"tables: {comp} is not a component; components: {', '.join(units)}")
-            inputs[comp].append((name, self._table_buf, j))
+            inputs[comp].append((name, pool.buf, pool.table_offset + j))
         for n, u in units.items():
             u.set_inputs(inputs[n])
+            u.in_runs = runs([(k, j) for k, _, j in u.links])
         order = list(units)
         if self.algorithm == "gauss-seidel":  # sources last: everyone samples them at the step start
             order = [n for n in order if units[n].n_in] + [n for n in order if not units[n].n_in]
@@ -188,61 +199,42 @@ class Master:
         unit_of = {c[0]: c[1].vars[c[0].split(".", 1)[1]].unit or "1" for c in cols}
         # preallocated: memory does not grow per step (and not at all when streaming)
         rec, tmp = open_recorder(self.n + 1, len(cols), self.t0, self.h, self.stream, self.block)
-        plan = [(u, [(k, j) for k, (full, uu, j) in enumerate(cols) if uu is u]) for u in units.values()]
-        rec_real = [(u, [k for k, j in p if j < u.n_out], [j for k, j in p if j < u.n_out],
-                     [k for k, j in p if j >= u.n_out], [j - u.n_out for k, j in p if j >= u.n_out])
-                    for u, p in plan]
-        feed = self._table_feed()
-        feed(0)
+        record = runs([(k, self._pool.source(u, j)) for k, (_, u, j) in enumerate(cols)])
+        table = self._table_rows()
+        if table is not None:
+            self._feed(table, 0)
         self._initialize(units, order)
-
-        def record(k):
-            row = rec.row(k)
-            for u, ks, js, kb, jb in rec_real:
-                if ks:
-                    row[ks] = u.out_np[js]
-                for c, j in zip(kb, jb):
-                    row[c] = u.bout_buf[j]
-
-        record(0)
-        h, t0, gs = self.h, self.t0, self.algorithm == "gauss-seidel"
-        k = 0
-        try:
-            for k in range(self.n):
-                t = t0 + k * h
-                if self.tables:
-                    feed(k)
-                if gs:
-                    for u in order:
-                        self._exchange(u, t)
-                        self._step(u, t, h)
-                        self._get(u, t)
-                else:
-                    for u in order:
-                        self._exchange(u, t)
-                    for u in order:
-                        self._step(u, t, h)
-                    for u in order:
-                        self._get(u, t)
-                record(k + 1)
-        except CosimError as e:
-            e.result = finish(rec, k + 1, names, unit_of, tmp, error=str(e))
-            raise
+        stepper = Stepper(self._pool, order, record, len(cols), self.t0, self.h, self.algorithm == "gauss-seidel",
+                          table=table, kernel=self.kernel)
+        self.stepper = stepper.name
+        row = rec.row(0)
+        pool = np.frombuffer(self._pool.buf, dtype=np.float64)
+        for c, s, n in record:
+            row[c:c + n] = pool[s:s + n]
+        k, row_bytes = 0, 8 * len(cols)
+        while k < self.n:
+            buf, i, avail = rec.span(k + 1)
+            done, failure = stepper.run(k, k + min(self.n - k, avail, CHUNK), buf.ctypes.data + i * row_bytes)
+            k += done
+            if failure is not None:
+                u, function, t, status = failure
+                e = CosimError(u.name, function, t, status, u.messages)
+                e.result = finish(rec, k + 1, names, unit_of, tmp, error=str(e))
+                raise e
         return finish(rec, self.n + 1, names, unit_of, tmp)
 
-    def _table_feed(self):
-        """feed(k) writes every table input's value at t_k into the buffer its unit's exchange reads."""
+    def _table_rows(self):
+        """The table inputs at every communication point, one row per t_k (None without tables)."""
         time = self.t0 + self.h * np.arange(self.n + 1)
         columns = [np.interp(time, np.asarray(t_tab, dtype=float), np.asarray(values[name], dtype=float))
                    for t_tab, values in self.tables.values() for name in values]
         if not columns:  # no table, or an FMU without inputs (a road) replayed on time alone
-            return lambda k: None
-        rows = np.ascontiguousarray(np.column_stack(columns))
-        buf, nbytes = self._table_buf, rows.shape[1] * 8
+            return None
+        return np.ascontiguousarray(np.column_stack(columns))
 
-        def feed(k):
-            ctypes.memmove(buf, rows[k].ctypes.data, nbytes)
-        return feed
+    def _feed(self, table, k):
+        """Write every table input's value at t_k into the pool, where its unit's exchange reads it."""
+        ctypes.memmove(self._pool.addr + 8 * self._pool.table_offset, table[k].ctypes.data, table.shape[1] * 8)
 
     def _initialize(self, units, order):
         for u in units.values():
@@ -290,6 +282,8 @@ class Master:
             st = u.f_getb(u.slave.component, u.bout_vr, u.n_bout, u.bout_buf)
             if st > FMI_WARNING:
                 raise CosimError(u.name, "fmi2GetBoolean", t, st, u.messages)
+            for j, slot in u.bool_slots:
+                u.pool[slot] = u.bout_buf[j]
 
 
 def replay(fmu, inputs, step, values=None, cache=None, name=None):

@@ -73,6 +73,15 @@ class Recorder:
             self.start += self.block
         return self.data[k - self.start]
 
+    def span(self, k):
+        """(rows array, index of row k in it, rows writable from row k on before the next flush)."""
+        if self.path is None:
+            return self.data, k, self.rows - k
+        if k - self.start >= self.block:
+            self._flush(self.block)
+            self.start += self.block
+        return self.data, k - self.start, self.block - (k - self.start)
+
     def _flush(self, n):
         t = self.t0 + self.h * np.arange(self.start, self.start + n)
         self.f.write(np.column_stack([t, self.data[:n]]).astype("<f8").tobytes())
