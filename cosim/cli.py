@@ -1,12 +1,16 @@
 """`hers-cosim` command line (also `python -m cosim`).
 
-    hers-cosim run SCENARIO [--controller NAME] [--out DIR]
+    hers-cosim run SCENARIO [--controller NAME] [--out DIR] [--native]
     hers-cosim run --from-sweep TABLE ROW [--out DIR]
-    hers-cosim sweep SWEEP.toml [--workers N] [--dask | --scheduler ADDRESS] [--out DIR] [--plot]
-    hers-cosim compare SCENARIO [--out DIR]
-    hers-cosim reproduce [--out DIR] [--quick]
+    hers-cosim sweep SWEEP.toml [--workers N] [--dask | --scheduler ADDRESS] [--out DIR] [--plot] [--native]
+    hers-cosim compare SCENARIO [--out DIR] [--native]
+    hers-cosim reproduce [--out DIR] [--quick] [--native]
     hers-cosim info FMU
-    hers-cosim benchmark [--quick]
+    hers-cosim benchmark [--quick] [--native]
+
+``--native`` runs the native C FMUs of `python build_fmu.py --native` (fmus/native/, the same
+components and connections) instead of the pythonfmu build: the same numbers, faster
+(cosim.builds).  A sweep row records the folder it ran on, and ``run --from-sweep`` re-runs it there.
 
 Exit codes: 0 done; 1 a run failed mid-way (its partial CSV is written), a
 sweep has failed rows (each holds its error) or was interrupted, or a row
@@ -28,6 +32,9 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
+NATIVE_HELP = "run the native C FMUs (fmus/native/, built by `python build_fmu.py --native`)"
+
+
 def _parser():
     p = _Parser(prog="hers-cosim", description="Co-simulate the hers-fmu FMUs.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -35,6 +42,7 @@ def _parser():
     common.add_argument("--out", default="results", help="results folder (default: results/)")
     common.add_argument("--fmus", default=None, help="folder holding the system file (default: the first of: "
                                                      "next to the scenario, ./fmus/, the project's fmus/)")
+    common.add_argument("--native", action="store_true", help=NATIVE_HELP)
     r = sub.add_parser("run", parents=[common], help="run one controller variant of a scenario")
     r.add_argument("scenario", nargs="?")
     r.add_argument("--from-sweep", nargs=2, metavar=("TABLE", "ROW"), default=None,
@@ -51,6 +59,7 @@ def _parser():
     rp.add_argument("--out", default="docs", help="report folder (default: docs/)")
     rp.add_argument("--fmus", default=None, help="folder holding the FMUs (default: fmus/)")
     rp.add_argument("--quick", action="store_true", help="coarser grids and shorter runs (for tests)")
+    rp.add_argument("--native", action="store_true", help=NATIVE_HELP)
     s = sub.add_parser("sweep", parents=[common], help="a parameter sweep / Monte Carlo study, in parallel")
     s.add_argument("sweep", help="sweep file (TOML, see docs/sweeps.md)")
     s.add_argument("--workers", type=int, default=None, help="worker processes (default: the number of cores)")
@@ -66,6 +75,7 @@ def _parser():
     b.add_argument("--out", default=None, help="report folder (default: docs/, or results/benchmark_quick)")
     b.add_argument("--fmus", default=None, help="folder holding HersSystem.ssp (default: fmus/)")
     b.add_argument("--workers", type=int, default=None, help="worker processes (default: cores)")
+    b.add_argument("--native", action="store_true", help=NATIVE_HELP)
     i = sub.add_parser("info", help="describe an FMU")
     i.add_argument("fmu")
     return p
@@ -81,6 +91,9 @@ def main(argv=None):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", CouplingWarning)  # _note prints it, once per command
+            if getattr(args, "native", False) and getattr(args, "from_sweep", None) is None:
+                from .builds import fmu_dir_of
+                args.fmus = fmu_dir_of(args.fmus, native=True)  # the one place --native becomes a folder
             return _COMMANDS[args.command](args)
     except CosimError as e:
         print(f"hers-cosim: {_one_line(e)}", file=sys.stderr)
@@ -137,9 +150,10 @@ def _run_from_sweep(args):
         raise CosimInputError(f"run --from-sweep: {', '.join(given)} cannot be combined with it "
                          f"(the row sets every input)")
     table, row = args.from_sweep
+    build = _row_build(table, row, args)
     r, out = rerun_row(table, row, fmu_dir=args.fmus, out_dir=args.out, plots=not args.no_plots)
     steps = len(out.result.time) - 1
-    print(f"{table} row {row} (run_id {r['run_id']}, {r['controller']}, seed {r['seed']}): "
+    print(f"{table} row {row} (run_id {r['run_id']}, {r['controller']}, seed {r['seed']}, {build} build): "
           f"{steps} steps in {out.wall_s:.2f} s")
     differ = []
     for k, v in out.metrics.items():
@@ -158,6 +172,23 @@ def _run_from_sweep(args):
         return 1
     print(f"all {len(out.metrics)} metrics are identical to the table, bit for bit")
     return 0
+
+
+def _row_build(table, row, args):
+    """The build a sweep row ran on (its fmu_dir column); the row's own folder is re-used unless --fmus is given."""
+    from .builds import build_of, native_dir
+    from .sweep import find_row, read_table
+    if args.fmus is not None:
+        if args.native:
+            raise CosimInputError("run --from-sweep: --native and --fmus cannot be combined")
+        return build_of(args.fmus)
+    build = build_of(find_row(read_table(table), row, table).get("fmu_dir"))
+    if args.native and build != "native":
+        raise CosimInputError(f"run --from-sweep: {table} row {row} ran on the {build} build, not the native one; "
+                              f"drop --native to re-run it where it ran")
+    if build == "native":
+        native_dir()  # built? else the one line that names `python build_fmu.py --native`
+    return build
 
 
 def _sweep(args):

@@ -19,7 +19,7 @@ from fmpy.fmi2 import FMU2Slave
 from .errors import CosimInputError
 from .workarounds import defuse_pythonfmu_exit, make_callbacks
 
-__all__ = ["CosimError", "FmuCache", "FmuUnit", "STATUS", "FMI_OK", "FMI_WARNING", "FMI_DISCARD", "FMI_ERROR",
+__all__ = ["CosimError", "FmuCache", "FmuUnit", "model_description", "STATUS", "FMI_OK", "FMI_WARNING", "FMI_DISCARD", "FMI_ERROR",
            "FMI_FATAL", "FMI_PENDING", "LOAD"]
 
 #: CosimError.function when an FMU file cannot be read (bad input rather than a failed run).
@@ -41,12 +41,53 @@ class CosimError(RuntimeError):
         super().__init__(f"{instance}: {function} at t = {time:.6g} s returned {STATUS.get(status, status)}{why}")
 
 
+_DESCRIPTIONS = {}  # (sha256 of the FMU file, validate) -> ModelDescription, read once per process
+_KEEP_DESCRIPTIONS = 64
+
+
+def model_description(path, validate=True):
+    """fmpy's ModelDescription of an FMU file, read once per content in this process (treat it as read-only).
+
+    A sweep loads the same FMUs for every run, from a new path each time; fmpy's parse (with its
+    schema validation) costs more than a short native run.
+    """
+    data = Path(path).read_bytes()
+    key = (hashlib.sha256(data).hexdigest(), validate)
+    md = _DESCRIPTIONS.get(key)
+    if md is None:
+        md = read_model_description(str(path), validate=validate)
+        while len(_DESCRIPTIONS) >= _KEEP_DESCRIPTIONS:
+            _DESCRIPTIONS.pop(next(iter(_DESCRIPTIONS)))
+        _DESCRIPTIONS[key] = md
+    return md
+
+
 class FmuCache:
-    """Extracts each FMU file once and keeps its model description; `close` removes the folders."""
+    """Extracts each FMU file once and keeps its model description; `close` removes the folders.
+
+    It also keeps the fmpy FMU2Slave objects of finished runs (`slave`, `release`): loading one
+    resolves every fmi2* function with fmpy's signatures, a few ms per FMU and run.  An object is
+    reused only after its instance was freed, with a new instance name.
+    """
 
     def __init__(self):
         self._dirs, self._mds = {}, {}
+        self._idle = {}
         self._root = tempfile.mkdtemp(prefix="hers_fmus_")
+
+    def slave(self, md, unzipdir, name):
+        """An FMU2Slave of the extracted FMU `unzipdir` with instance name `name` (not instantiated)."""
+        idle = self._idle.get(unzipdir)
+        if idle:
+            s = idle.pop()
+            s.instanceName = name
+            return s
+        return FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
+                         instanceName=name)
+
+    def release(self, slave):
+        """Give back the FMU2Slave of a freed instance for a later run."""
+        self._idle.setdefault(slave.unzipDirectory, []).append(slave)
 
     def get(self, path):
         """(model description, extracted folder) of an FMU file, extracted once per content.
@@ -58,11 +99,18 @@ class FmuCache:
         path = Path(path).resolve()
         key = hashlib.sha256(path.read_bytes()).hexdigest()
         if key not in self._dirs:
-            self._mds[key] = read_model_description(str(path), validate=False)
+            self._mds[key] = model_description(path, validate=False)
             self._dirs[key] = extract(str(path), unzipdir=tempfile.mkdtemp(dir=self._root))
         return self._mds[key], self._dirs[key]
 
     def close(self):
+        for slaves in self._idle.values():
+            for s in slaves:
+                try:
+                    s.freeLibrary()
+                except Exception:
+                    pass
+        self._idle.clear()
         shutil.rmtree(self._root, ignore_errors=True)
         self._dirs.clear()
 
@@ -76,12 +124,15 @@ class FmuCache:
 class FmuUnit:
     """One FMU instance with ctypes handles and buffers."""
 
-    def __init__(self, name, md, unzipdir, log_sink):
+    def __init__(self, name, md, unzipdir, log_sink, cache=None):
         defuse_pythonfmu_exit()
         self.name, self.md = name, md
         self.vars = {v.name: v for v in md.modelVariables}
-        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
-                               modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        if cache is not None:
+            self.slave = cache.slave(md, unzipdir, name)
+        else:
+            self.slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
         self.messages = log_sink
         self._cb = make_callbacks(log_sink)
         f = self.slave._functions

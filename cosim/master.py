@@ -128,7 +128,7 @@ class Master:
                     raise CosimError(name, LOAD, self.t0, FMI_ERROR, [f"cannot read FMU {path}: {e}"]) from e
             self._couple({name: md for name, (md, _) in loaded.items()})
             for name, (md, unzipdir) in loaded.items():
-                units[name] = FmuUnit(name, md, unzipdir, self.messages.setdefault(name, []))
+                units[name] = FmuUnit(name, md, unzipdir, self.messages.setdefault(name, []), cache=self.cache)
             return self._run(units)
         finally:
             for u in units.values():
@@ -137,10 +137,11 @@ class Master:
                         u.slave.terminate()
                     except Exception:
                         pass
-                    try:
-                        u.slave.freeInstance()
+                    try:  # the instance only: the library stays loaded for the cache's next run (FmuCache.close)
+                        u.slave.fmi2FreeInstance(u.slave.component)
                     except Exception:
-                        pass
+                        continue  # not freed: never hand this object to another run
+                self.cache.release(u.slave)
             if self._own_cache:
                 self.cache.close()
 

@@ -182,9 +182,9 @@ class Models:
         if comp in self.failed or comp not in self.components:
             return None
         if comp not in self.cache:
-            from fmpy import read_model_description
+            from .fmu import model_description
             try:
-                md = read_model_description(str(self.components[comp]))
+                md = model_description(self.components[comp])
             except Exception as e:
                 self.failed.add(comp)
                 self.p.add(self.key_of(comp), f"component {comp}: {self.components[comp]} is not a readable FMU "

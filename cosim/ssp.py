@@ -148,6 +148,29 @@ def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=
     return path
 
 
+#: (resolved path, size, mtime) of an .ssp -> its extraction, shared by the Systems read from it in this process.
+_EXTRACTED = {}
+_KEEP_EXTRACTED = 16
+
+
+def _extracted(path):
+    """The archive extracted once per process and content version (a sweep reads the same SSP per run).
+
+    The folder lives as long as a System (its ``_tmp``) or this small cache refers to it.
+    """
+    st = path.stat()
+    key = (str(path.resolve()), st.st_size, st.st_mtime_ns)
+    tmp = _EXTRACTED.get(key)
+    if tmp is None or not Path(tmp.name).is_dir():
+        tmp = tempfile.TemporaryDirectory(prefix="hers_ssp_")
+        with zipfile.ZipFile(path) as z:
+            z.extractall(tmp.name)
+        while len(_EXTRACTED) >= _KEEP_EXTRACTED:
+            _EXTRACTED.pop(next(iter(_EXTRACTED)))
+        _EXTRACTED[key] = tmp
+    return tmp
+
+
 def read_ssp(path):
     """Read an .ssp archive (extracted to a temporary folder) or a bare .ssd file.
 
@@ -159,9 +182,7 @@ def read_ssp(path):
         raise MissingFileError(f"system file {path} does not exist; run `python build_fmu.py`")
     tmp = None
     if path.suffix == ".ssp":
-        tmp = tempfile.TemporaryDirectory(prefix="hers_ssp_")
-        with zipfile.ZipFile(path) as z:
-            z.extractall(tmp.name)
+        tmp = _extracted(path)
         base = Path(tmp.name)
         ssd = base / "SystemStructure.ssd"
     else:

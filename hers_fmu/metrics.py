@@ -5,6 +5,7 @@ path.  Filters and spectra use scipy.signal.  Of hers_fmu this module imports
 only the shared constants (data), so the co-simulation layer can use it on
 result files without touching the physics.
 """
+import functools
 import math
 
 import numpy as np
@@ -58,6 +59,11 @@ def wk_sos(fs):
     """Digital Wk filter at sampling rate `fs` [Hz] as second-order sections (bilinear)."""
     if not fs > 250.0:
         raise ValueError(f"fs must be > 250 Hz for the 100 Hz band limit of Wk but was {fs!r} Hz")
+    return _wk_sos(float(fs)).copy()
+
+
+@functools.lru_cache(maxsize=16)
+def _wk_sos(fs):  # designed once per rate: a sweep computes the metric for every run at the same fs
     z, p, k = wk_zpk()
     zd, pd, kd = signal.bilinear_zpk(z, p, k, fs)
     return signal.zpk2sos(zd, pd, kd)
