@@ -73,9 +73,9 @@ def test_cli_info(fmu_dir, capsys):
     assert "HersController" in out and "P_elec" in out and "W" in out
 
 
-def test_cli_reproduce_quick(fmu_dir, tmp_path):
-    assert main(["reproduce", "--quick", "--fmus", str(fmu_dir), "--out", str(tmp_path)]) == 0
-    text = (tmp_path / "reproduction.md").read_text()
+def test_cli_reproduce_quick(reproduction_quick):
+    tmp_path = reproduction_quick.parent
+    text = reproduction_quick.read_text()
     assert "| quantity | paper | this project | difference | baseline |" in text
     for fig in ("fig7_hesa_loops", "fig8_impulse", "fig9_amplitude_frequency", "fig13_bump", "fig14_random",
                 "fig15_current_map"):

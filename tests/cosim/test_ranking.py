@@ -1,10 +1,9 @@
 """The controller benchmark, `hers-cosim benchmark --quick`: every law runs, the report ranks them and names the best."""
-from cosim.cli import main as cli
 
 
-def test_benchmark_quick(fmu_dir, tmp_path, capsys):
-    assert cli(["benchmark", "--quick", "--fmus", str(fmu_dir), "--out", str(tmp_path), "--workers", "2"]) == 0
-    text = (tmp_path / "benchmark.md").read_text()
+def test_benchmark_quick(benchmark_quick):
+    tmp_path = benchmark_quick.parent
+    text = benchmark_quick.read_text()
     rows = [ln for ln in text.splitlines() if ln.startswith("| ") and ln[2].isdigit()]
     assert len(rows) == 14                                   # ten laws and four baselines
     assert "(0 failed)" in text and "Best HESA law: for comfort" in text
