@@ -6,7 +6,7 @@
     python build_fmu.py --cross-check        # also the FMI cross-check reference sets, fmus/cross-check/
     python build_fmu.py --system             # also fmus/HersSystem.fmu, the SSP as one container FMU
     python build_fmu.py --native             # native C FMUs, FMI 2.0: fmus/native/*.fmu and the two SSPs
-    python build_fmu.py --native --fmi 3     # native C FMUs, FMI 3.0: fmus/native/fmi3/*.fmu
+    python build_fmu.py --native --fmi 3     # native C FMUs, FMI 3.0: fmus/native/fmi3/*.fmu and the two SSPs
 
 HersSystem.ssp connects every signal of docs/interface.md (the implicit coupling and the measured
 signals too); HersSystemPlain.ssp only the minimal contract, for swapping a vendor block into a
@@ -61,7 +61,7 @@ def main(argv=None):
     try:
         for path in build_named(args.names or list(MODELS)):
             print(f"built {path} ({path.stat().st_size / 1024:.0f} kB)")
-        if args.fmi == 2 and all((out / f"{n}.fmu").exists() for n in MODELS):
+        if all((out / f"{n}.fmu").exists() for n in MODELS):  # FMI 3.0 too: Ecos runs that SSP
             from cosim.contract import write_minimal_ssp
             from cosim.ssp import write_system_ssp
             fmus = {n: out / f"{n}.fmu" for n in MODELS}

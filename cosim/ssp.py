@@ -121,7 +121,7 @@ def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=
     for comp, fmu in fmus.items():
         # declare every Real output, connected or not: masters such as fmpy.simulate_ssp record connectors only
         real_out = [v.name for v in read_model_description(str(fmu)).modelVariables
-                    if v.causality == "output" and v.type == "Real"]
+                    if v.causality == "output" and v.type in ("Real", "Float64")]  # FMI 2.0 / 3.0
         for v in (real_out if outputs is None else outputs.get(comp, ())):
             if v not in real_out:
                 raise CosimInputError(f"outputs: {comp} ({Path(fmu).name}) has no Real output {v!r}")

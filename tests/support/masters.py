@@ -287,6 +287,10 @@ def _open_ssp(ssp):
     return ssd, lambda src: (base / src).read_bytes()
 
 
+#: FMI 3.0 variable elements -> the FMI 2.0 type names the helpers here use.
+_FMI3_KINDS = {"Float64": "Real", "Float32": "Real", "Int32": "Integer", "Boolean": "Boolean", "String": "String"}
+
+
 def read_system(ssp):
     """Components of an SSP: ``{name: {"source": str, "variables": {var: (type, causality)}}}``.
 
@@ -305,6 +309,10 @@ def read_system(ssp):
         for sv in md.iter("ScalarVariable"):
             kind = next(iter(sv)).tag  # Real | Integer | Boolean | String | Enumeration
             variables[sv.get("name")] = (kind, sv.get("causality", "local"))
+        if md.get("fmiVersion", "").startswith("3."):  # FMI 3.0: one element per variable, named by its type
+            for sv in md.find("ModelVariables"):
+                kind = _FMI3_KINDS.get(sv.tag, sv.tag)
+                variables[sv.get("name")] = (kind, sv.get("causality", "local"))
         out[comp.get("name")] = {"source": src, "variables": variables}
     return out
 

@@ -269,6 +269,58 @@ def test_fmutool_says_compliant(fmu_dir, tmp_path, name):
 
 
 # ------------------------------------------------------------------------------------------------
+# the FMI 3.0 versions of the native build as a system (cosim on both FMI 2.0 builds:
+# tests/system/test_cosim_builds.py)
+# ------------------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def fmi3_ssp(native3_fmu_dir):
+    """HersSystem.ssp of `build_fmu.py --native --fmi 3`: the FMI 3.0 FMUs, the same SSD."""
+    return native3_fmu_dir / "HersSystem.ssp"
+
+
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+@pytest.mark.parametrize("scenario", list(SCENARIOS))
+def test_fmpy_runs_the_fmi3_system_bit_for_bit(request, fmi3_ssp, cache, algorithm, scenario):
+    """The FMI 3.0 FMUs through fmpy's FMU3Slave, in cosim's scheme (tests/support/fmi3_loop.py), give cosim's
+    run of the FMI 2.0 build bit for bit: the same C code behind either API."""
+    from tests.support.fmi3_loop import run_fmi3
+    nat = request.getfixturevalue("native_fmu_dir") / "HersSystem.ssp"
+    signals = M.output_signals(nat)
+    assert M.output_signals(fmi3_ssp) == signals
+    ref = M.run_cosim(nat, H, T, SCENARIOS[scenario], signals=signals, algorithm=algorithm, cache=cache)
+    tr = run_fmi3(fmi3_ssp, H, T, SCENARIOS[scenario], signals=signals, algorithm=algorithm)
+    assert list(tr["step"]) == list(range(N + 1))
+    for s in signals:
+        assert np.array_equal(tr[s], ref[s]), s
+    assert np.ptp(tr["HersController.F"]) > 100.0
+
+
+@pytest.mark.parametrize("scenario", list(SCENARIOS))
+def test_ecos_runs_the_fmi3_system(sandbox, request, fmi3_ssp, cache, scenario):
+    """Ecos loads FMI 3.0 (its fmi4c layer): the FMI 3.0 SSP gives cosim's FMI 2.0 numbers to 1e-9."""
+    nat = request.getfixturevalue("native_fmu_dir") / "HersSystem.ssp"
+    signals = M.output_signals(nat)
+    ref = M.run_cosim(nat, H, T, SCENARIOS[scenario], signals=signals, algorithm="jacobi", cache=cache)
+    tr = M.run_ecos(fmi3_ssp, H, T, SCENARIOS[scenario], signals=signals, pin=True)
+    assert list(tr["step"]) == list(range(N + 1))
+    assert_same(tr, ref, what="Ecos on the FMI 3.0 build")
+
+
+def test_libcosim_does_not_load_fmi3(sandbox, fmi3_ssp):
+    """As measured with libcosimpy 0.0.6: "Unsupported FMI version" for an FMI 3.0 FMU. If this starts to
+    fail, libcosim has learnt FMI 3.0: add it to the FMI 3.0 masters here and in docs/fmi-tools.md."""
+    with pytest.raises(Exception):
+        M.run_libcosim(fmi3_ssp, H, 0.01, None, signals=["Road.q"])
+    import ctypes
+
+    from libcosimpy._internal import libcosimc
+    f = libcosimc().cosim_last_error_message
+    f.restype = ctypes.c_char_p
+    assert b"Unsupported FMI version" in f()
+
+
+# ------------------------------------------------------------------------------------------------
 # cleanliness (keep last)
 # ------------------------------------------------------------------------------------------------
 
