@@ -2,15 +2,18 @@
 
     python benchmarks/bench_cosim.py [--json PATH] [--seconds 20] [--quick] [--skip-accuracy] [--plot PNG]
 
-Speed: one process, the same FMUs (built fresh into a temporary folder: the
-pythonfmu build and the native C build, rows ending in _native) and the same
-scenario (random road, G_q = 256e-6, 20 m/s, NPC, h = 1 ms) in cosim's master,
-fmpy.ssp.simulate_ssp, Ecos (pinned to one core: its worker threads otherwise
-fight over the GIL) and a pure-Python monolithic loop of
-the same equations.  Prints us/step, the real-time factor at 1 kHz and the
-ratios; the JSON holds ``us_per_step`` per engine and
-``speedup_vs_simulate_ssp``.  The floor is the cost of one call into a
-pythonfmu FMU times the calls per step.
+Speed: one process pinned to one core, the same scenario (random road, G_q = 256e-6, 20 m/s, NPC,
+h = 1 ms) and two builds of the same FMUs, built fresh into a temporary folder: the pythonfmu build
+and the native C build (``python build_fmu.py --native``).  Engines: cosim's master (its C step
+kernel, and its Python loop with ``kernel=False``), fmpy.ssp.simulate_ssp, Ecos (pinned: its worker
+threads otherwise fight over the GIL), libcosim (on the calling thread, ``numWorkerThreads=0``), a
+small FMI 3.0 loop on fmpy's FMU3Slave (the FMI 3.0 native build) and a pure-Python monolithic loop
+of the same equations.  Each row gives wall and CPU us/step (CPU: the process's time, which a loaded
+machine disturbs less than wall time), the real-time factor at 1 kHz and, for the native rows, the
+speed-up over the same engine on the pythonfmu build.  The JSON holds ``us_per_step`` and
+``cpu_us_per_step`` per engine.  The per-run overhead of a sweep (load the scenario, instantiate,
+run 10 s, metrics) is measured on rows of cosim/sweeps/benchmark.toml.  Instruction counts, which
+do not depend on the machine's load: benchmarks/callgrind_cosim.py.
 
 Memory: a 600 s run at 1 ms recording every output, in a child process, in
 memory and streamed to .npy (peak RSS).
@@ -45,21 +48,37 @@ def build(out, native=False):
     return Path(out) / "HersSystem.ssp"
 
 
-def us_cosim(ssp, seconds, algorithm, cache):
+def us_cosim(ssp, seconds, algorithm, cache, kernel=True):
+    """(wall, CPU) us/step of cosim's master, loading and initialization included; and which loop ran."""
     from cosim.master import Master
     from cosim.ssp import read_ssp
-    m = Master(read_ssp(ssp), 1e-3, seconds, algorithm=algorithm, values=VALUES, cache=cache)
-    t0 = time.perf_counter()
+    m = Master(read_ssp(ssp), 1e-3, seconds, algorithm=algorithm, values=VALUES, cache=cache, kernel=kernel)
+    t0, c0 = time.perf_counter(), time.process_time()
     m.run()
-    return (time.perf_counter() - t0) / round(seconds / 1e-3) * 1e6
+    n = round(seconds / 1e-3)
+    return (time.perf_counter() - t0) / n * 1e6, (time.process_time() - c0) / n * 1e6, m.stepper
 
 
 def us_monolithic(seconds):
     from hers_fmu.road import Road, RoadParams
     from hers_fmu.simulate import simulate
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     simulate(Road(RoadParams(profile="random")), seconds, 1e-3, law="npc", mode="sampled", h_int=5e-4)
-    return (time.perf_counter() - t0) / round(seconds / 1e-3) * 1e6
+    n = round(seconds / 1e-3)
+    return (time.perf_counter() - t0) / n * 1e6, (time.process_time() - c0) / n * 1e6
+
+
+def sweep_overhead(fmu_dir, runs=12):
+    """ms per sweep run of cosim/sweeps/benchmark.toml (10 s each) in one process: total, stepping, the rest."""
+    from cosim.sweep import load_sweep, run_task
+    tasks = load_sweep(ROOT / "cosim" / "sweeps" / "benchmark.toml", fmu_dir=str(fmu_dir)).runs()[:runs + 1]
+    run_task(tasks[0])  # warm-up: imports, the first extraction, the kernel
+    t0, c0 = time.perf_counter(), time.process_time()
+    rows = [run_task(t) for t in tasks[1:]]
+    wall, cpu = (time.perf_counter() - t0) / runs * 1e3, (time.process_time() - c0) / runs * 1e3
+    run = sum(r["wall_s"] for r in rows) / runs * 1e3  # Master.run: instantiate, step, terminate
+    return {"wall_ms_per_run": wall, "cpu_ms_per_run": cpu, "master_run_ms": run, "failed": sum(
+        r["status"] != "ok" for r in rows)}
 
 
 def call_floor(ssp_dir):
@@ -92,13 +111,13 @@ def call_floor(ssp_dir):
     return get_us, step_us
 
 
-def profile_cosim(ssp, seconds=3.0):
+def profile_cosim(ssp, seconds=3.0, kernel=True):
     from pyinstrument import Profiler
 
     from cosim.master import Master
     from cosim.ssp import read_ssp
     p = Profiler(interval=0.0005)
-    m = Master(read_ssp(ssp), 1e-3, seconds, values=VALUES)
+    m = Master(read_ssp(ssp), 1e-3, seconds, values=VALUES, kernel=kernel)
     p.start()
     m.run()
     p.stop()
@@ -202,54 +221,80 @@ def main(argv=None):
     ap.add_argument("--plot", default=str(ROOT / "docs" / "accuracy.png"))
     args = ap.parse_args(argv)
     seconds = 4.0 if args.quick else args.seconds
-    results = {"scenario": "random road G_q = 256e-6 m^3, 20 m/s, NPC, h = 1 ms", "seconds": seconds}
+    results = {"scenario": "random road G_q = 256e-6 m^3, 20 m/s, NPC, h = 1 ms", "seconds": seconds,
+               "load_average_before": os.getloadavg()}
     with tempfile.TemporaryDirectory(prefix="bench_cosim_") as tmp:
-        ssp = build(tmp)
+        builds = {"": build(tmp), "_native": build(Path(tmp) / "native", native=True)}
+        fmi3 = Path(tmp) / "native3"
+        subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--native", "--fmi", "3", "--out", str(fmi3)],
+                       check=True, capture_output=True)
+        ssp = builds[""]
         from cosim.master import FmuCache
         from tests.support import masters
         masters.defuse_pythonfmu_exit()
         cache = FmuCache()
-        us = {}
+        us, cpu = {}, {}
         os.sched_setaffinity(0, {0})   # one core for every engine: a fair, repeatable comparison
-        us_cosim(ssp, 0.2, "jacobi", cache)  # warm-up: the first run pays for loading each FMU library
-        us["cosim_gauss_seidel"] = us_cosim(ssp, seconds, "gauss-seidel", cache)
-        us["cosim_jacobi"] = us_cosim(ssp, seconds, "jacobi", cache)
-        us["simulate_ssp"] = masters.run_simulate_ssp(ssp, 1e-3, seconds, VALUES).us_per_step
-        try:
-            us["ecos_pinned"] = masters.run_ecos(ssp, 1e-3, seconds, VALUES, pin=True).us_per_step
-            us["ecos_pinned_norecord"] = masters.run_ecos(ssp, 1e-3, seconds, VALUES, pin=True, record=False).us_per_step
-        except Exception as e:  # Ecos needs libtbb12; report, do not hide
-            results["ecos_error"] = str(e)
-        # the native (C) FMUs: the same SSP and scenario, no Python in the FMUs
-        nssp = build(Path(tmp) / "native", native=True)
-        us_cosim(nssp, 0.2, "jacobi", cache)
-        us["cosim_gauss_seidel_native"] = us_cosim(nssp, seconds, "gauss-seidel", cache)
-        us["cosim_jacobi_native"] = us_cosim(nssp, seconds, "jacobi", cache)
-        us["simulate_ssp_native"] = masters.run_simulate_ssp(nssp, 1e-3, seconds, VALUES).us_per_step
-        try:
-            us["ecos_pinned_native"] = masters.run_ecos(nssp, 1e-3, seconds, VALUES, pin=True).us_per_step
-            us["ecos_pinned_norecord_native"] = masters.run_ecos(nssp, 1e-3, seconds, VALUES, pin=True,
-                                                                 record=False).us_per_step
-        except Exception as e:
-            results["ecos_native_error"] = str(e)
-        us["monolithic_python"] = us_monolithic(seconds)
+
+        def row(name, fn):
+            try:
+                us[name], cpu[name] = fn()[:2]
+            except Exception as e:  # Ecos needs libtbb12; report, do not hide
+                results.setdefault("errors", {})[name] = str(e)
+
+        def trace(tr):
+            return tr.us_per_step, tr.cpu_us_per_step
+        for suffix, path in builds.items():
+            us_cosim(path, 0.2, "jacobi", cache)  # warm-up: the first run pays for loading each FMU library
+            results[f"stepper{suffix}"] = us_cosim(path, 0.05, "jacobi", cache)[2]
+            for alg in ("gauss_seidel", "jacobi"):
+                row(f"cosim_{alg}{suffix}", lambda: us_cosim(path, seconds, alg.replace("_", "-"), cache))
+            for alg in ("gauss_seidel", "jacobi"):
+                row(f"cosim_python_loop_{alg}{suffix}",
+                    lambda: us_cosim(path, seconds, alg.replace("_", "-"), cache, kernel=False))
+            row(f"simulate_ssp{suffix}", lambda: trace(masters.run_simulate_ssp(path, 1e-3, seconds, VALUES)))
+            row(f"ecos_pinned{suffix}", lambda: trace(masters.run_ecos(path, 1e-3, seconds, VALUES, pin=True)))
+            row(f"ecos_pinned_norecord{suffix}",
+                lambda: trace(masters.run_ecos(path, 1e-3, seconds, VALUES, pin=True, record=False)))
+            row(f"libcosim{suffix}", lambda: trace(masters.run_libcosim(path, 1e-3, seconds, VALUES, workers=0)))
+            row(f"libcosim_norecord{suffix}",
+                lambda: trace(masters.run_libcosim(path, 1e-3, seconds, VALUES, workers=0, record=False)))
+        from tests.support.fmi3_loop import run_fmi3
+        row("fmpy_fmi3_loop_native", lambda: trace(run_fmi3(fmi3 / "HersSystem.ssp", 1e-3, seconds, VALUES,
+                                                            algorithm="gauss-seidel")))
+        row("ecos_pinned_norecord_native_fmi3", lambda: trace(masters.run_ecos(
+            fmi3 / "HersSystem.ssp", 1e-3, seconds, VALUES, pin=True, record=False)))
+        row("monolithic_python", lambda: us_monolithic(seconds))
         cache.close()
+        results["sweep_run"] = {"pythonfmu": sweep_overhead(Path(tmp), 4 if args.quick else 8),
+                                "native": sweep_overhead(Path(tmp) / "native", 8 if args.quick else 24)}
         results["native_calls"] = dict(zip(("getReal_us", "doStep_us"), call_floor(Path(tmp) / "native")))
         get_us, step_us = call_floor(tmp)
         calls = {"Road": 2, "QuarterCar": 3, "HersController": 4}  # set/doStep/get(+getBoolean) per step
         floor = get_us * (sum(calls.values()) - 3) + step_us * 3
-        results.update(us_per_step=us, real_time_factor_1kHz={k: 1e3 / v for k, v in us.items()},
-                       speedup_vs_simulate_ssp={k: us["simulate_ssp"] / v for k, v in us.items()},
+        results.update(us_per_step=us, cpu_us_per_step=cpu, real_time_factor_1kHz={k: 1e3 / v for k, v in us.items()},
+                       native_speedup={k: us[k[:-len("_native")]] / v for k, v in us.items()
+                                       if k.endswith("_native") and k[:-len("_native")] in us},
+                       native_speedup_cpu={k: cpu[k[:-len("_native")]] / v for k, v in cpu.items()
+                                           if k.endswith("_native") and k[:-len("_native")] in cpu},
                        floor={"getReal_us": get_us, "doStep_us": step_us, "calls_per_step": sum(calls.values()),
-                              "floor_us_per_step": floor})
-        print("\nengine                 us/step   RTF@1kHz   x simulate_ssp")
+                              "floor_us_per_step": floor}, load_average_after=os.getloadavg())
+        print(f"\nload average before {results['load_average_before'][0]:.1f}, after "
+              f"{results['load_average_after'][0]:.1f} (2 cores); cosim stepped in {results['stepper_native']}")
+        print("engine                              wall us/step  CPU us/step  RTF@1kHz  native x (wall, CPU)")
         for k, v in us.items():
-            print(f"{k:22s} {v:8.1f}  {1e3 / v:9.1f}   {us['simulate_ssp'] / v:8.2f}")
+            sp = results["native_speedup"].get(k)
+            extra = f"{sp:6.1f} {results['native_speedup_cpu'][k]:6.1f}" if sp else ""
+            print(f"{k:36s} {v:10.1f}  {cpu[k]:11.1f}  {1e3 / v:8.1f}  {extra}")
+        for b, o in results["sweep_run"].items():
+            print(f"sweep run of 10 s ({b}): {o['wall_ms_per_run']:.0f} ms wall, {o['cpu_ms_per_run']:.0f} ms CPU, "
+                  f"of which Master.run {o['master_run_ms']:.0f} ms")
         print(f"floor: {sum(calls.values())} FMU calls/step, getReal {get_us:.2f} us, doStep {step_us:.2f} us "
               f"-> {floor:.1f} us/step before any master work")
         nc = results["native_calls"]
         print(f"native Road FMU through ctypes: getReal {nc['getReal_us']:.2f} us, doStep {nc['doStep_us']:.2f} us")
-        prof = profile_cosim(ssp, 1.0 if args.quick else 3.0)
+        # where the Python loop's time goes (the kernel is one call per 1024 steps)
+        prof = profile_cosim(builds["_native"], 1.0 if args.quick else 3.0, kernel=False)
         results["profile_top"] = "\n".join(prof.splitlines()[:40])
         print(results["profile_top"])
         if not args.skip_memory:
@@ -261,7 +306,11 @@ def main(argv=None):
             plot_accuracy(results["accuracy"], args.plot)
             print(f"wrote {args.plot}")
     if args.json:
-        Path(args.json).write_text(json.dumps(results, indent=2) + "\n")
+        path = Path(args.json)
+        if path.exists():  # a speed-only run keeps the accuracy and memory figures of the last full run
+            kept = json.loads(path.read_text())
+            results = {**{k: kept[k] for k in ("accuracy", "memory") if k in kept}, **results}
+        path.write_text(json.dumps(results, indent=2) + "\n")
         print(f"wrote {args.json}")
     return results
 

@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 import zipfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -101,3 +102,46 @@ def test_win64_binary_needs_python3_dll_and_the_msvc_runtime(fmu_dir, tmp_path, 
     assert {"python3.dll", "MSVCP140.dll", "VCRUNTIME140.dll", "VCRUNTIME140_1.dll", "KERNEL32.dll"} <= imports
     assert {i for i in imports if i.startswith("api-ms-win-crt-")}  # the Universal C runtime
     assert not [i for i in imports if re.fullmatch(r"python3\d+\.dll", i, re.I)]  # the stable ABI only
+
+
+def _doc_block(lang, containing):
+    text = (M.ROOT / "docs" / "fmi-tools.md").read_text()
+    blocks = [b for b in re.findall(rf"```{lang}\n(.*?)```", text, re.S) if containing in b]
+    assert len(blocks) == 1, f"docs/fmi-tools.md: {len(blocks)} {lang} blocks with {containing!r}"
+    return blocks[0]
+
+
+def test_cmake_recipe_rebuilds_the_native_fmus(native_fmu_dir, native3_fmu_dir, tmp_path):
+    """The CMakeLists.txt and the two cmake commands of docs/fmi-tools.md, as printed there, on the unzipped
+    native HersController: FMI 2.0 gives the shipped numbers bit for bit (the FMU with its binary replaced);
+    FMI 3.0 gives a library that exports the FMI 3.0 functions."""
+    import os
+
+    from fmpy import extract
+    from tests.fmus.test_native_fmus import _run_sequence, _sequence
+    from tests.support.native import Model
+    cmake_lists = _doc_block("cmake", "add_library")
+    commands = _doc_block("bash", "cmake -S").strip().splitlines()
+    headers = os.path.join(os.path.dirname(__import__("fmpy").__file__), "c-code")
+    for version, folder in ((2, native_fmu_dir), (3, native3_fmu_dir)):
+        src = Path(extract(str(folder / "HersController.fmu"), unzipdir=str(tmp_path / f"fmu{version}")))
+        (src / "CMakeLists.txt").write_text(cmake_lists)
+        build = tmp_path / f"build{version}"
+        for line in commands:
+            cmd = line.split("#")[0].replace("HersController -B build", f"{src} -B {build}")
+            cmd = cmd.replace("<fmi headers>", headers).replace("-DFMI_VERSION=2", f"-DFMI_VERSION={version}")
+            cmd = cmd.replace("--build build", f"--build {build}")
+            proc = subprocess.run(cmd.split(), capture_output=True, text=True, timeout=300)
+            assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        lib = build / "HersController.so"
+        symbols = subprocess.run(["nm", "-D", "--defined-only", str(lib)], capture_output=True, text=True).stdout
+        assert f"fmi{version}DoStep" in symbols and f"fmi{5 - version}DoStep" not in symbols
+        if version == 2:
+            fmu = tmp_path / "HersController.fmu"
+            with zipfile.ZipFile(folder / "HersController.fmu") as zin, zipfile.ZipFile(fmu, "w") as zout:
+                for item in zin.infolist():
+                    data = lib.read_bytes() if item.filename == "binaries/linux64/HersController.so" else zin.read(item)
+                    zout.writestr(item, data)
+            shipped, rebuilt = Model(folder / "HersController.fmu"), Model(fmu)
+            seq = _sequence(shipped)
+            assert _run_sequence(shipped, seq) == _run_sequence(rebuilt, seq)
