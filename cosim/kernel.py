@@ -70,6 +70,8 @@ def _build():
         return None, "HERS_COSIM_KERNEL=0"
     if os.name != "posix":
         return None, "the kernel is built on POSIX systems only"
+    if not SOURCE.exists():
+        return None, f"{SOURCE} is missing (an install without the package data)"
     found, why = _compiler()
     if found is None:
         return None, why
