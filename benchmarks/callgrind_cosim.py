@@ -8,8 +8,9 @@ the two instruction counts divided by T / h is the cost of one communication ste
 initialization cancelled out.  Engines: cosim's master with its C kernel (``cosim-gs``, ``cosim-jacobi``) and
 its Python loop (``cosim-python-gs``) on the native build, cosim on the pythonfmu build (``cosim-gs-pythonfmu``),
 libcosim on the calling thread without recording (``libcosim``) and Ecos without recording (``ecos``).
-Dividing by a core's instructions per second gives a time: at 3e9 instructions/s (IPC 1 at 3 GHz) 3000
-instructions are 1 us.  This is a benchmark: it prints figures and asserts nothing.
+Divided by the instructions per microsecond a core retires on such code (from a timed run of the same
+engine), it gives the time per step an unloaded core would take.  This is a benchmark: it prints figures
+and asserts nothing.
 """
 import argparse
 import re
@@ -69,8 +70,7 @@ def main(argv=None):
             a = instructions(engine, ssp, args.seconds, tmp)
             b = instructions(engine, ssp, 2 * args.seconds, tmp)
             per = (b - a) / n
-            print(f"  {engine:22s} {per:10.0f} instructions/step  (= {per / 3e3:6.2f} us at 3e9 instructions/s)",
-                  flush=True)
+            print(f"  {engine:22s} {per:10.0f} instructions/step", flush=True)
 
 
 if __name__ == "__main__":
