@@ -80,9 +80,15 @@ def _build():
                          + f"{platform.machine()} {sys.maxsize}".encode()).hexdigest()[:16]
     for folder in (cache_dir(), Path(tempfile.gettempdir()) / f"hers-fmu-{os.getuid()}"):
         lib = folder / f"stepper-{key}.so"
+        try:
+            folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+            st = folder.stat()
+        except OSError:
+            continue  # cannot be made: the next folder
+        if st.st_uid != os.getuid() or st.st_mode & 0o022:
+            continue  # someone else's, or writable by others: never load a library from there
         if not lib.exists():
             try:
-                folder.mkdir(parents=True, exist_ok=True)
                 fd, tmp = tempfile.mkstemp(dir=folder, prefix=".stepper-", suffix=".so")
                 os.close(fd)
             except OSError:
