@@ -20,7 +20,7 @@ from cosim.run import METRIC_COLUMNS  # noqa: E402
 from cosim.scenario import SECTIONS  # noqa: E402
 from hers_fmu import metrics  # noqa: E402
 from hers_fmu.control import ControllerParams  # noqa: E402
-from hers_fmu.damper import DamperParams  # noqa: E402
+from hers_fmu.damper import DamperParams, IdealDamperParams  # noqa: E402
 from hers_fmu.hesa import HesaParams  # noqa: E402
 from hers_fmu.quantity import quantities  # noqa: E402
 from hers_fmu.road import RoadParams  # noqa: E402
@@ -28,7 +28,7 @@ from hers_fmu.vehicle import InitialState, QuarterCarParams, SolverParams  # noq
 
 MODELS = ("HersController", "QuarterCar", "Road")
 #: FMU -> the dataclasses its parameters are declared by.
-DECLARED_BY = {"HersController": (DamperParams, ControllerParams, HesaParams),
+DECLARED_BY = {"HersController": (DamperParams, ControllerParams, HesaParams, IdealDamperParams),
                "QuarterCar": (QuarterCarParams, InitialState, SolverParams), "Road": (RoadParams,)}
 #: Signals (and the parameters that are not dataclass fields): the paper's symbol and the hers_fmu name.
 SIGNALS = {

@@ -1,34 +1,46 @@
-"""Control laws that pick the HESA load current (Sec. 4 and 5.2), kept in a registry.
+"""Control laws (Sec. 4 and 5.2), kept in a registry: each states what it asks of the damper once.
 
-Every law is a function ``law(m, c, hesa) -> current [A]`` of the measured
+Every law is a function ``law(m, c, hesa) -> Demand`` of the measured
 signals `m` (`Measurement`), the controller parameters `c`
-(`ControllerParams`) and the HESA model.  `command_current` validates the
-signals, calls the law and clips the result to [0, I_max].  A new law is one
-decorated function here: ``@register("name", id)``.  The integer id is the
-value of HersController's ``controller`` parameter.
+(`ControllerParams`) and the HESA model.  A `Demand` says what the law wants,
+independently of the damper that realises it:
+
+* ``FORCE``: a desired damper force F* [N] (npc, skyhook, groundhook, hybrid,
+  lqr);
+* ``SATURATED``: a desired force F* [N] that the law itself defines by
+  saturating the damping coefficient F*/vd to the damper's range (pdd);
+* ``SWITCH``: 1 (on: the damper's hardest setting) or 0 (off: its softest)
+  (add, sh_add);
+* ``CURRENT``: a HESA load current [A] (passive, npc_harvest).
+
+`command_current` realises a demand on the HESA (`hesa_current`): the current
+that makes Eq. 20 give F*, 0 wherever F* has the wrong sign for the stroke or
+F_d alone exceeds it, clipped to [0, I_max]; on/off is I_max / 0.  The ideal
+semi-active damper realises the same demands as forces (`hers_fmu.damper`).
+A new law is one decorated function here: ``@register("name", id)``.  The
+integer id is the value of HersController's ``controller`` parameter.
 
 Sign convention: docs/conventions.md (F > 0 in tension, vd > 0 in extension).
 Most sources write the force that acts on the body; here every law is
 translated into the desired damper force ``F`` (acting -F on the body, +F on
-the wheel) and realised with `hesa.current_for_force`, so I = 0 wherever the
-desired force has the wrong sign for the stroke or F_d alone exceeds it.
-The two-state laws (ADD, SH-ADD) switch between the HESA's softest (I = 0)
-and hardest (I = I_max) characteristic: these play the c_min / c_max of the
-sources.  docs/controllers.md lists every law with its equation and defaults.
+the wheel).  The two-state laws (ADD, SH-ADD) switch between the softest and
+the hardest setting: the c_min / c_max of the sources, for the HESA I = 0 and
+I = I_max.  docs/controllers.md lists every law with its equation and defaults.
 
 Only the standard library is used: the laws run inside the FMU step.
 """
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from . import hesa as _hesa
 from .constants import TABLE_1
 from .errors import HersValueError, check_finite, check_range
 from .quantity import check_fields, param
 
-__all__ = ["Measurement", "ControllerParams", "register", "LAWS", "LAW_IDS", "law_name",
-           "command_current", "passive", "npc", "skyhook", "groundhook", "hybrid", "add", "sh_add", "pdd",
-           "lqr", "npc_harvest", "NEEDS"]
+__all__ = ["Measurement", "ControllerParams", "Demand", "FORCE", "SATURATED", "SWITCH", "CURRENT", "register",
+           "LAWS", "LAW_IDS", "NEEDS", "IDEAL_AS", "law_name", "demand", "command_current", "hesa_current", "passive", "npc", "skyhook", "groundhook", "hybrid", "add", "sh_add", "pdd",
+           "lqr", "npc_harvest"]
 
 
 @dataclass(slots=True)
@@ -155,16 +167,38 @@ class ControllerParams:
         check_range("I_passive", self.I_passive, 0.0, self.I_max, "A")  # the one range that depends on another
 
 
+#: Kinds of `Demand` (see the module docstring).
+FORCE, SATURATED, SWITCH, CURRENT = "force", "saturated", "switch", "current"
+
+
+class Demand(NamedTuple):
+    """What a law asks of the damper at one sample.
+
+    Attributes
+    ----------
+    kind : {FORCE, SATURATED, SWITCH, CURRENT}
+    value : float
+        F* [N] for FORCE and SATURATED; 1.0 (on) or 0.0 (off) for SWITCH; a
+        HESA load current [A] for CURRENT.
+    """
+
+    kind: str
+    value: float
+
+
 LAWS = {}      # name -> function
 LAW_IDS = {}   # name -> integer id (HersController's `controller` parameter)
 NEEDS = {}     # name -> signals beyond fd, vd, z2dot, z1dot that the law reads ("z2ddot", "tire_defl")
+IDEAL_AS = {}  # name -> the law it stands for on the ideal damper, where it differs (hers_fmu.damper)
 
 
-def register(name, law_id, needs=()):
+def register(name, law_id, needs=(), ideal_as=None):
     """Decorator: add a law to the registry under `name` and integer `law_id`.
 
     `needs` names the Measurement fields beyond fd, vd, z2dot and z1dot that
     the law reads, so that a caller computes them only where they are used.
+    `ideal_as` names the law that replaces this one on the ideal damper, for
+    a law whose demand needs the HESA's generator.
     """
     def deco(fn):
         if name in LAWS or law_id in LAW_IDS.values():
@@ -172,6 +206,8 @@ def register(name, law_id, needs=()):
         LAWS[name] = fn
         LAW_IDS[name] = law_id
         NEEDS[name] = frozenset(needs)
+        if ideal_as is not None:
+            IDEAL_AS[name] = ideal_as
         return fn
     return deco
 
@@ -189,13 +225,13 @@ def law_name(law):
     raise HersValueError(f"controller must be one of {allowed} but was {law!r}")
 
 
-def command_current(law, m, c, hesa=_hesa.DEFAULT_HESA):
-    """Current commanded by `law` for measurement `m`, clipped to [0, c.I_max] [A].
+def demand(law, m, c, hesa=_hesa.DEFAULT_HESA):
+    """The `Demand` of `law` for measurement `m`.
 
     Parameters
     ----------
-    law : str or callable
-        A registry name, or a law function.
+    law : str, int or callable
+        A registry name or id, or a law function.
     m : Measurement
     c : ControllerParams
     hesa : HesaParams
@@ -207,45 +243,42 @@ def command_current(law, m, c, hesa=_hesa.DEFAULT_HESA):
     """
     m.validate()
     fn = LAWS[law_name(law)] if isinstance(law, (str, int)) else law
-    i = fn(m, c, hesa)
+    return fn(m, c, hesa)
+
+
+def command_current(law, m, c, hesa=_hesa.DEFAULT_HESA):
+    """Current commanded by `law` on the HESA for measurement `m`, in [0, c.I_max] [A].
+
+    `demand` realised by `hesa_current`; raises as `demand` does.
+    """
+    return hesa_current(demand(law, m, c, hesa), m, c, hesa)
+
+
+def hesa_current(d, m, c, hesa=_hesa.DEFAULT_HESA):
+    """The HESA load current that realises the demand `d` at `m`, clipped to [0, c.I_max] [A].
+
+    * FORCE F*: the inverse of Eq. 20 (`hesa.current_for_force`); 0 where
+      F* vd <= 0 (a damper cannot push in the direction of the stroke), where
+      F_d alone already exceeds |F*|, and at vd = 0.
+    * SATURATED F*: the damping c* = F*/vd saturated to the HESA's
+      [c_min, c_max] = [F_d(vd), F(vd, I_max)] / vd at the present vd, in
+      Morselli & Zanasi's power form (``F* vd <= c_min vd^2``: I = 0,
+      ``F* vd >= c_max vd^2``: I_max), else the inverse of Eq. 20.  Equal to
+      FORCE in exact arithmetic.
+    * SWITCH: I_max when on, 0 when off.  CURRENT: the current itself.
+    """
+    kind, value = d
+    if kind == FORCE:
+        i = _realise(value, m, c, hesa)
+    elif kind == SATURATED:
+        i = _saturate(value, m, c, hesa)
+    elif kind == SWITCH:
+        i = c.I_max if value else 0.0
+    else:
+        i = value
     if not i > 0.0:  # also maps a NaN from a faulty law to the safe open circuit
         return 0.0
     return c.I_max if i > c.I_max else i
-
-
-@register("passive", 0)
-def passive(m, c, hesa):
-    """Passive HESA: the constant load current ``c.I_passive`` [A]."""
-    return c.I_passive
-
-
-@register("npc", 1)
-def npc(m, c, hesa):
-    """Net power control, Eq. 26-36 restated in this project's convention.
-
-    P_net = (k_s fd + F) vd (Eq. 27).  Where fd vd >= 0 both terms can only add
-    power, so I = 0 (Eq. 32).  Otherwise NPC asks for the force that zeroes
-    P_net, F = -k_s fd (Eq. 28-29), and inverts Eq. 20 for the current
-    (Eq. 33-36).  The result is 0 where F_d alone already exceeds |k_s fd|
-    (the "F_max" / "F_min" cases of Eq. 28-31, which are F_d at I = 0).
-    """
-    if m.fd * m.vd >= 0.0:
-        return 0.0
-    return _hesa.current_for_force(-c.k_s * m.fd, m.vd, c.I_max, hesa)
-
-
-@register("skyhook", 2)
-def skyhook(m, c, hesa):
-    """Skyhook with the alpha blend of Sammier, Eq. 39-41.
-
-    Eq. 41 gives the force on the body, ``-c_sky z2dot + alpha c_sky z1dot``;
-    with F positive in tension (acting -F on the body) the desired damper force
-    is ``F_sky = c_sky (z2dot - alpha z1dot)``.  A dissipative damper can only
-    produce it when ``F_sky vd > 0`` (judged by signs: the product can
-    underflow); otherwise I = 0.  The current comes from
-    the inverse of Eq. 20 and is clipped to [0, I_max].
-    """
-    return _realise(c.c_sky * (m.z2dot - c.alpha * m.z1dot), m, c, hesa)
 
 
 def _agree(a, b):
@@ -260,6 +293,56 @@ def _realise(force, m, c, hesa):
     return _hesa.current_for_force(force, m.vd, c.I_max, hesa)
 
 
+def _saturate(force, m, c, hesa):
+    """Current for a desired force by saturating the damping coefficient force / vd (SATURATED)."""
+    vd = m.vd
+    if vd == 0.0:
+        return 0.0
+    c_min = _hesa.uncontrolled_force(vd, hesa) / vd
+    c_max = _hesa.damper_force(vd, c.I_max, hesa) / vd
+    p = -(force * vd)  # the spring's power k_s fd vd when force = -k_s fd
+    if p + c_min * vd * vd >= 0.0:
+        return 0.0
+    if p + c_max * vd * vd <= 0.0:
+        return c.I_max
+    return _hesa.current_for_force(force, vd, c.I_max, hesa)
+
+
+@register("passive", 0)
+def passive(m, c, hesa):
+    """Passive HESA: the constant load current ``c.I_passive`` [A] (CURRENT)."""
+    return Demand(CURRENT, c.I_passive)
+
+
+@register("npc", 1)
+def npc(m, c, hesa):
+    """Net power control, Eq. 26-36 restated in this project's convention.
+
+    P_net = (k_s fd + F) vd (Eq. 27).  Where fd vd >= 0 both terms can only add
+    power, so NPC asks for no force at all, F* = 0: the damper's least force
+    (I = 0, Eq. 32).  Otherwise it asks for the force that zeroes P_net,
+    F* = -k_s fd (Eq. 28-29).  On the HESA, inverting Eq. 20 for it gives the
+    current of Eq. 33-36; that is 0 where F_d alone already exceeds |k_s fd|
+    (the "F_max" / "F_min" cases of Eq. 28-31, which are F_d at I = 0).
+    """
+    if m.fd * m.vd >= 0.0:
+        return Demand(FORCE, 0.0)
+    return Demand(FORCE, -c.k_s * m.fd)
+
+
+@register("skyhook", 2)
+def skyhook(m, c, hesa):
+    """Skyhook with the alpha blend of Sammier, Eq. 39-41.
+
+    Eq. 41 gives the force on the body, ``-c_sky z2dot + alpha c_sky z1dot``;
+    with F positive in tension (acting -F on the body) the desired damper force
+    is ``F_sky = c_sky (z2dot - alpha z1dot)``.  A dissipative damper can only
+    produce it when ``F_sky vd > 0`` (judged by signs: the product can
+    underflow); otherwise it gives its least force (I = 0).
+    """
+    return Demand(FORCE, c.c_sky * (m.z2dot - c.alpha * m.z1dot))
+
+
 @register("groundhook", 3)
 def groundhook(m, c, hesa):
     """Groundhook, Valasek, Novak, Sika & Vaculin (1997), "Extended ground-hook: new concept of semi-active
@@ -268,9 +351,9 @@ def groundhook(m, c, hesa):
     The ideal groundhook damper hangs the wheel on the road: it acts
     ``-c_gnd z1dot`` on the wheel.  The wheel gets +F here, so the desired
     damper force is ``F_gh = -c_gnd z1dot``.  It is realised where
-    ``F_gh vd > 0``, i.e. ``z1dot vd < 0``; otherwise I = 0.
+    ``F_gh vd > 0``, i.e. ``z1dot vd < 0``; otherwise the least force (I = 0).
     """
-    return _realise(-c.c_gnd * m.z1dot, m, c, hesa)
+    return Demand(FORCE, -c.c_gnd * m.z1dot)
 
 
 @register("hybrid", 4)
@@ -283,12 +366,13 @@ def hybrid(m, c, hesa):
     ``s_sky = z2dot`` where ``z2dot vd > 0`` (else 0) and
     ``s_gnd = -z1dot`` where ``-z1dot vd > 0`` (else 0).  The source's force
     on the body is ``-G (...)``; with F in tension the signs above follow.
-    Each nonzero term has the sign of vd, so F vd >= 0; I = 0 where F = 0.
+    Each nonzero term has the sign of vd, so F vd >= 0; F = 0 asks for the
+    least force (I = 0).
     """
     vd = m.vd
     s_sky = m.z2dot if _agree(m.z2dot, vd) else 0.0
     s_gnd = -m.z1dot if _agree(-m.z1dot, vd) else 0.0
-    return _realise(c.c_hyb * (c.alpha_hyb * s_sky + (1.0 - c.alpha_hyb) * s_gnd), m, c, hesa)
+    return Demand(FORCE, c.c_hyb * (c.alpha_hyb * s_sky + (1.0 - c.alpha_hyb) * s_gnd))
 
 
 @register("add", 5, needs=("z2ddot",))
@@ -299,11 +383,11 @@ def add(m, c, hesa):
 
     Two-state law: ``c = c_max`` where ``z2ddot vd > 0``, else ``c_min``
     (the source's z'' (z' - z_t') with z the body and z_t the wheel, which is
-    our z2ddot vd).  Here c_max is the HESA at I_max and c_min at I = 0.
+    our z2ddot vd).  On the HESA c_max is I_max and c_min is I = 0.
     Reasoning in this convention: the damper adds ``-F/m_b`` to z2'', and F
     has the sign of vd, so it lowers |z2''| exactly where z2'' and vd agree.
     """
-    return c.I_max if _agree(m.z2ddot, m.vd) else 0.0
+    return Demand(SWITCH, 1.0 if _agree(m.z2ddot, m.vd) else 0.0)
 
 
 @register("sh_add", 6, needs=("z2ddot",))
@@ -314,14 +398,14 @@ def sh_add(m, c, hesa):
     Two-state law with the frequency selector ``z2ddot^2 - a^2 z2dot^2``,
     ``a = 2 pi f_cross``: where it is <= 0 (motion slower than f_cross) the
     two-state sky-hook rule ``z2dot vd > 0`` picks c_max, otherwise the ADD
-    rule ``z2ddot vd > 0``.  c_max is the HESA at I_max, c_min at I = 0.
+    rule ``z2ddot vd > 0``.  On the HESA c_max is I_max, c_min is I = 0.
     """
     a = 2.0 * math.pi * c.f_cross
     if abs(m.z2ddot) <= a * abs(m.z2dot):  # z2ddot^2 - a^2 z2dot^2 <= 0, without squares that can overflow
         on = _agree(m.z2dot, m.vd)
     else:
         on = _agree(m.z2ddot, m.vd)
-    return c.I_max if on else 0.0
+    return Demand(SWITCH, 1.0 if on else 0.0)
 
 
 @register("pdd", 7)
@@ -332,23 +416,13 @@ def pdd(m, c, hesa):
     The damping that zeroes the power flowing into the suspension,
     ``(k_s fd + c vd) vd = 0``, saturated to the damper's range:
     ``c = c_min`` where ``k_s fd vd + c_min vd^2 >= 0``, ``c = c_max`` where
-    ``k_s fd vd + c_max vd^2 <= 0``, else ``c = -k_s fd / vd``.  The products
-    fd vd and vd^2 do not depend on the sign convention.  With the HESA,
-    c_min = F_d / vd and c_max = F(vd, I_max) / vd at the present vd.  This is
+    ``k_s fd vd + c_max vd^2 <= 0``, else ``c = -k_s fd / vd``: the desired
+    force -k_s fd realised by saturating its coefficient (SATURATED).  The
+    products fd vd and vd^2 do not depend on the sign convention.  This is
     the NPC of Gong et al. (Eq. 26-36) before its restatement in power form:
     both give the same current (tests/test_controllers.py checks it).
     """
-    vd = m.vd
-    if vd == 0.0:
-        return 0.0
-    c_min = _hesa.uncontrolled_force(vd, hesa) / vd
-    c_max = _hesa.damper_force(vd, c.I_max, hesa) / vd
-    p_fd = c.k_s * m.fd * vd
-    if p_fd + c_min * vd * vd >= 0.0:
-        return 0.0
-    if p_fd + c_max * vd * vd <= 0.0:
-        return c.I_max
-    return _hesa.current_for_force(-c.k_s * m.fd, vd, c.I_max, hesa)
+    return Demand(SATURATED, -c.k_s * m.fd)
 
 
 @register("lqr", 8, needs=("tire_defl",))
@@ -360,25 +434,26 @@ def lqr(m, c, hesa):
     ``F = lqr_fd fd + lqr_z2dot z2dot + lqr_tire (z1 - q) + lqr_z1dot z1dot``
     is the optimal full-state feedback of the linear quarter car with the
     damper as an ideal actuator (gains and weights: `LQR_GAINS`).  It is
-    realised where ``F vd > 0``; otherwise I = 0.  z1 - q is
-    ``m.tire_defl`` (F_tire / k_t in the FMU).
+    realised where ``F vd > 0``; otherwise the least force (I = 0).  z1 - q
+    is ``m.tire_defl`` (F_tire / k_t in the FMU).
     """
-    f = c.lqr_fd * m.fd + c.lqr_z2dot * m.z2dot + c.lqr_tire * m.tire_defl + c.lqr_z1dot * m.z1dot
-    return _realise(f, m, c, hesa)
+    return Demand(FORCE, c.lqr_fd * m.fd + c.lqr_z2dot * m.z2dot + c.lqr_tire * m.tire_defl + c.lqr_z1dot * m.z1dot)
 
 
-@register("npc_harvest", 9)
+@register("npc_harvest", 9, ideal_as="npc")
 def npc_harvest(m, c, hesa):
-    """Harvest-aware NPC: ``I = (1 - w) I_npc + w I_harvest``, w = c.w_harvest in [0, 1].
+    """Harvest-aware NPC: ``I = (1 - w) I_npc + w I_harvest``, w = c.w_harvest in [0, 1] (CURRENT).
 
     The energy recovery that Gong, Guo, Xu & Fang (2017) name as future work
     in their conclusion; this project's own law, not a published one.  ``I_npc`` is
-    the NPC current (`npc`, the comfort end, w = 0).  ``I_harvest`` is the
+    the NPC current (`npc` on the HESA, the comfort end, w = 0).  ``I_harvest`` is the
     current that maximises the instantaneous harvested power
     ``P_elec = I (V_e - r_int I)`` (hesa.generator) at the present vd: the
     matched load ``V_e / (2 r_int)``, clipped to I_max (I_max when
     r_int = 0), the harvest end (w = 1).  In between, w is the fraction of
-    the way from the comfort current to the harvest current.
+    the way from the comfort current to the harvest current.  The harvest end
+    is a property of the HESA's generator: the ideal damper, which has none,
+    runs `npc` instead (``ideal_as``).
 
     Why not a weighted cost ``(1 - w) |P_net| - w P_elec``: each ampere adds
     ``K vd`` to P_net but at most ``V_e = eta_m eta_v K |vd|`` to P_elec, so
@@ -387,11 +462,11 @@ def npc_harvest(m, c, hesa):
     just above: no usable knob.  The blend trades smoothly (docs/controllers.md
     lists the measured comfort and power against w).
     """
-    i_npc = npc(m, c, hesa)
+    i_npc = hesa_current(npc(m, c, hesa), m, c, hesa)
     w = c.w_harvest
     if w == 0.0 or m.vd == 0.0:
-        return i_npc
+        return Demand(CURRENT, i_npc)
     v_e = _hesa.generator(m.vd, 0.0, hesa).emf
     r = hesa.r_int
     i_h = c.I_max if r == 0.0 else min(c.I_max, v_e / (2.0 * r))
-    return (1.0 - w) * i_npc + w * i_h
+    return Demand(CURRENT, (1.0 - w) * i_npc + w * i_h)

@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from .control import LAWS, NEEDS, ControllerParams, Measurement, law_name
+from .control import LAWS, NEEDS, ControllerParams, Measurement, hesa_current, law_name
 from .hesa import DEFAULT_HESA, damper_force, generator
 from .vehicle import DEFAULT_CAR
 
@@ -83,8 +83,7 @@ def simulate(road, t_end, h, law="passive", ctrl=ControllerParams(), car=DEFAULT
         m.fd, m.vd, m.z2dot, m.z1dot = x[0] - x[2], x[1] - x[3], x[1], x[3]
         m.z2ddot = -(ks * m.fd + damper_force(m.vd, i_prev[0], hesa)) / mb if needs_acc else 0.0
         m.tire_defl = x[2] - q if needs_tire else 0.0
-        i = fn(m, ctrl, hesa)
-        return 0.0 if not i > 0.0 else min(i, ctrl.I_max)
+        return hesa_current(fn(m, ctrl, hesa), m, ctrl, hesa)
 
     def force(vd, i):
         return damper(vd) if damper else damper_force(vd, i, hesa)

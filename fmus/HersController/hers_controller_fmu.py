@@ -11,16 +11,24 @@ the tyre force input F_tire (as z1 - q = F_tire / k_t); the default system
 feeds both from QuarterCar.  With the Gauss-Seidel master the plant steps
 first, so at t_k the law sees z2ddot(t_k) computed with the force held over
 the step before, i.e. with the previous current (as hers_fmu.simulate does).
+
+damper = 1 (linear) and damper = 2 (ideal semi-active, hers_fmu.damper) replace
+the HESA.  The ideal damper realises the law's demand as a force clipped to
+[c_min, c_max] |vd| and holds its coefficient c_held over the step: F = c_held vd
+is the force, dF_dvd = c_held and F_0 = F - c_held vd the tangent, fv_F_j =
+c_held fv_vd_j the table; I = 0, P_elec = 0 (no generator), in_fit_range and
+current_feasible true.  c_min and c_max are declared after every other
+variable, so the value references of the others did not move.
 """
 from hers_slave import HersSlave
 
-from hers_fmu.control import LAW_IDS, ControllerParams, Measurement, command_current, law_name
-from hers_fmu.damper import DAMPERS, DamperParams
+from hers_fmu.control import IDEAL_AS, LAW_IDS, ControllerParams, Measurement, command_current, demand, law_name
+from hers_fmu.damper import DAMPERS, DamperParams, IdealDamperParams, ideal_force
 from hers_fmu.hesa import (DEFAULT_HESA, N_TABLE, HesaParams, current_gain, damper_force, force_slope, generator,
                            in_fit_range, table_breakpoints, uncontrolled_force)
 
 _AT = "; belongs to the communication point whose inputs were set before the last doStep"
-_LINEAR = DAMPERS["linear"]
+_LINEAR, _IDEAL = DAMPERS["linear"], DAMPERS["ideal"]
 
 
 class HersController(HersSlave):
@@ -63,13 +71,17 @@ class HersController(HersSlave):
         self.boolean("in_fit_range", "output", True, "True where |vd| <= v_fit (Eq. 19 used as fitted)" + _AT)
         self.boolean("current_feasible", "output", True,
                      "False where the EMF cannot drive I through the winding (P_elec = 0)" + _AT)
+        # declared last: variables added after the first release keep the others' value references
+        self.parameters(IdealDamperParams())
         self._m = Measurement()
 
     def configure(self):
         self.values_of(DamperParams)  # the dataclass's own check of damper and c_lin
+        self._ideal = self.values_of(IdealDamperParams)  # and of 0 <= c_min <= c_max
         self._hesa = self.values_of(HesaParams)
         self._ctrl = self.values_of(ControllerParams)
         self._law = law_name(self.controller)
+        self._law_ideal = IDEAL_AS.get(self._law, self._law)
         # the table's velocities are fixed; its forces are F_d(v) + K(v) I for the held current
         self._table_vd = table_breakpoints(self._hesa)
         self._table = [(uncontrolled_force(v, self._hesa), current_gain(v, self._hesa)) for v in self._table_vd]
@@ -82,6 +94,8 @@ class HersController(HersSlave):
         m, hp = self._m, self._hesa
         m.fd, m.vd, m.z2dot, m.z1dot, m.z2ddot = self.fd, self.vd, self.z2dot, self.z1dot, self.z2ddot
         m.tire_defl = self.F_tire / self.k_t
+        if self.damper == _IDEAL:
+            return self._ideal_damper(m)
         current = command_current(self._law, m, self._ctrl, hp)
         vd = m.vd
         f = damper_force(vd, current, hp)
@@ -103,6 +117,17 @@ class HersController(HersSlave):
             setattr(self, f"fv_F_{j}", self.c_lin * v)
         self.P_mech = f * vd
         self.P_net = (self.k_s * self.fd + f) * vd
+        self.P_elec, self.current_feasible, self.in_fit_range = 0.0, True, True
+
+    def _ideal_damper(self, m):
+        """The law's force on the ideal semi-active damper; it holds its coefficient over the step."""
+        vd = m.vd
+        f, c = ideal_force(demand(self._law_ideal, m, self._ctrl, self._hesa), vd, self._ctrl.I_max, self._ideal)
+        self.F, self.I, self.dF_dvd, self.F_0 = f, 0.0, c, f - c * vd
+        for j, v in enumerate(self._table_vd, 1):
+            setattr(self, f"fv_F_{j}", c * v)
+        self.P_mech = f * vd
+        self.P_net = (self.k_s * m.fd + f) * vd
         self.P_elec, self.current_feasible, self.in_fit_range = 0.0, True, True
 
     def step(self, t, h):

@@ -60,8 +60,8 @@
 		<ScalarVariable name="controller" valueReference="0" description="Control law: 0 = passive, 1 = npc, 2 = skyhook, 3 = groundhook, 4 = hybrid, 5 = add, 6 = sh_add, 7 = pdd, 8 = lqr, 9 = npc_harvest" causality="parameter" variability="fixed">
 			<Integer start="1" min="0" max="9"/>
 		</ScalarVariable>
-		<ScalarVariable name="damper" valueReference="1" description="Damper model: 0 = hesa (the HESA of Eq. 20), 1 = linear (viscous, F = c_lin vd; a conventional damper for comparison: the law and the generator are bypassed)" causality="parameter" variability="fixed">
-			<Integer start="0" min="0" max="1"/>
+		<ScalarVariable name="damper" valueReference="1" description="Damper model: 0 = hesa (the HESA of Eq. 20), 1 = linear (viscous, F = c_lin vd; a conventional damper for comparison: the law and the generator are bypassed), 2 = ideal (ideal semi-active damper: the law's force clipped to [c_min, c_max] |vd|)" causality="parameter" variability="fixed">
+			<Integer start="0" min="0" max="2"/>
 		</ScalarVariable>
 		<ScalarVariable name="c_lin" valueReference="2" description="Coefficient of the linear damper (assumed: 1500 N s/m, body damping ratio 0.31)" causality="parameter" variability="fixed">
 			<Real start="1500.0" unit="N.s/m" min="0.0"/>
@@ -308,6 +308,12 @@
 		</ScalarVariable>
 		<ScalarVariable name="current_feasible" valueReference="83" description="False where the EMF cannot drive I through the winding (P_elec = 0); belongs to the communication point whose inputs were set before the last doStep" causality="output" variability="discrete" initial="calculated">
 			<Boolean/>
+		</ScalarVariable>
+		<ScalarVariable name="c_min" valueReference="84" description="Least damping coefficient of the ideal semi-active damper (damper = 2)" causality="parameter" variability="fixed">
+			<Real start="0.0" unit="N.s/m" min="0.0"/>
+		</ScalarVariable>
+		<ScalarVariable name="c_max" valueReference="85" description="Largest damping coefficient of the ideal semi-active damper (damper = 2; default: the HESA's open-circuit slope, Eq. 19)" causality="parameter" variability="fixed">
+			<Real start="16214.0" unit="N.s/m" min="0.0"/>
 		</ScalarVariable>
 	</ModelVariables>
 	<ModelStructure>
