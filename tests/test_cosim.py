@@ -156,9 +156,14 @@ def test_cli_reproduce_quick(fmu_dir, tmp_path):
                 "fig15_current_map"):
         assert (tmp_path / "figures" / f"{fig}.png").exists()
     assert (tmp_path / "figures" / "fig15_current_map.csv").exists()
-    # every row names its baseline
-    rows = [ln for ln in text.splitlines() if ln.startswith("| ") and "quantity" not in ln]
+    # every row of the main table names its baseline
+    main = text.split("\n## ", 1)[0]
+    rows = [ln for ln in main.splitlines() if ln.startswith("| ") and "quantity" not in ln]
     assert rows and all(ln.rstrip(" |").split("|")[-1].strip() for ln in rows)
+    # the readings: what --quick does not change is the committed report, to the printed digits
+    assert (tmp_path / "figures" / "readings.png").exists()
+    from test_readings import assert_matches_committed
+    assert_matches_committed(text)
 
 
 @pytest.mark.parametrize("edit,key", [
