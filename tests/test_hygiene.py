@@ -50,9 +50,23 @@ def test_the_shared_constants_are_data_only():
 
 def test_only_the_repair_registers_fmpys_global_logger_proxy():
     """fmpy.logging.addLoggerProxy keeps one process-global callback that dangles once freed."""
-    for path in list(ROOT.glob("cosim/*.py")) + list(ROOT.glob("tests/*.py")) + list(ROOT.glob("benchmarks/*.py")):
+    for path in list(ROOT.glob("cosim/**/*.py")) + list(ROOT.glob("tests/**/*.py")) + list(ROOT.glob("benchmarks/*.py")):
         if path.name == "test_hygiene.py":
             continue
         text = path.read_text()
         if "addLoggerProxy(" in text:
-            assert path.name == "master.py" and text.count("addLoggerProxy(") == 1, path
+            assert path.name == "workarounds.py" and text.count("addLoggerProxy(") == 1, path
+
+
+def test_no_tracker_issue_numbers_in_code_docs_or_tests():
+    """The code and docs speak of the project, not of a tracker that is not in the repository."""
+    import re
+    pattern = re.compile(r"\bissues? [0-9]", re.IGNORECASE)
+    found = []
+    for folder in ("hers_fmu", "fmus", "cosim", "docs", "tests", "benchmarks"):
+        for path in (ROOT / folder).rglob("*"):
+            if path.suffix in (".py", ".md", ".toml", ".c", ".h") and path.is_file():
+                for n, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
+                    if pattern.search(line) and path.name != "test_hygiene.py":
+                        found.append(f"{path.relative_to(ROOT)}:{n}")
+    assert not found, f"tracker issue numbers in: {', '.join(found)}"
