@@ -46,7 +46,8 @@ CONSTANTS = {
 #: The hers_fmu dataclasses each model's configure builds from its variables (HersSlave.values_of): their
 #: declared fields, in order, become FIELDS_<Class> (the value references the C check_fields goes through).
 DATACLASSES = {
-    "HersController": ("hers_fmu.damper.DamperParams", "hers_fmu.hesa.HesaParams", "hers_fmu.control.ControllerParams"),
+    "HersController": ("hers_fmu.damper.DamperParams", "hers_fmu.damper.IdealDamperParams", "hers_fmu.hesa.HesaParams",
+                       "hers_fmu.control.ControllerParams"),
     "QuarterCar": ("hers_fmu.vehicle.QuarterCarParams", "hers_fmu.vehicle.InitialState", "hers_fmu.vehicle.SolverParams"),
     "Road": ("hers_fmu.road.RoadParams",),
 }

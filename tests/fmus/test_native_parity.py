@@ -25,6 +25,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from hers_fmu.control import LAW_IDS
+from hers_fmu.damper import DAMPERS
 from tests.support.native import DISCARD, MODELS, OK, WARNING, Model, Raw, bits, normalise, read_everything
 
 TOL = 1e-12
@@ -108,14 +110,18 @@ def scaled(x):
     return st.floats(0.5, 2.0).map(lambda s: x * s)
 
 
-LAWS = list(range(10))
+LAWS = sorted(LAW_IDS.values())
+DAMPER_IDS = sorted(DAMPERS.values())
 CONTROLLER_INPUTS = {"fd": (-0.12, 0.12), "vd": (-2.5, 2.5), "z2dot": (-2.0, 2.0), "z1dot": (-3.0, 3.0),
                      "z2ddot": (-30.0, 30.0), "F_tire": (-8000.0, 8000.0)}
 
 
 @st.composite
 def controller_case(draw):
-    values = {"controller": draw(st.sampled_from(LAWS)), "damper": draw(st.sampled_from([0, 0, 0, 1]))}
+    values = {"controller": draw(st.sampled_from(LAWS)),
+              "damper": draw(st.sampled_from([DAMPERS["hesa"]] * 3 + DAMPER_IDS))}
+    c_min = draw(st.floats(0.0, 5000.0))
+    values.update(c_min=c_min, c_max=c_min + draw(st.sampled_from([0.0, 1.0, 1000.0, 20000.0])))
     i_max = draw(st.floats(0.0, 10.0))
     values.update(I_max=i_max, I_passive=draw(st.floats(0.0, 1.0)) * i_max,
                   c_sky=draw(st.floats(0.0, 5000.0)), alpha=draw(st.floats(0.0, 1.0)),
@@ -186,7 +192,7 @@ def test_outputs_match_pythonfmu(models, name):
           f"{worst.abs:.3g} absolute, {worst.rel:.3g} relative")
 
 
-@pytest.mark.parametrize("damper", [0, 1])
+@pytest.mark.parametrize("damper", DAMPER_IDS)
 @pytest.mark.parametrize("law", LAWS)
 def test_every_law_and_damper_mode(models, law, damper):
     """Each law and damper model, with the damper inside and outside its fitted range (|vd| up to 2.5 m/s)."""
@@ -194,7 +200,8 @@ def test_every_law_and_damper_mode(models, law, damper):
     inputs = [{k: float(rng.uniform(lo, hi) * (0.15 if j < 40 else 1.0)) for k, (lo, hi) in CONTROLLER_INPUTS.items()}
               for j in range(80)]
     worst = Worst()
-    run_both(models, "HersController", {"controller": law, "damper": damper, "I_passive": 2.0}, inputs,
+    run_both(models, "HersController", {"controller": law, "damper": damper, "I_passive": 2.0, "c_min": 300.0,
+                                         "c_max": 4000.0}, inputs,
              [1e-3] * len(inputs), worst)
     assert worst.total > 0
 

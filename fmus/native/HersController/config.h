@@ -23,11 +23,18 @@ typedef struct {
         lqr_tire, lqr_z1dot, w_harvest;
 } Ctrl;
 
+/* hers_fmu.damper.IdealDamperParams */
+typedef struct {
+    double c_min, c_max;
+} Ideal;
+
 /* what HersController.configure builds */
 typedef struct {
     Hesa hesa;                        /* _hesa */
     Ctrl ctrl;                        /* _ctrl */
+    Ideal ideal;                      /* _ideal */
     int32_t law;                      /* _law, as its id */
+    int32_t law_ideal;                /* _law_ideal: the law it runs on the ideal damper (control.IDEAL_AS) */
     double table_vd[HERS_N_TABLE];    /* _table_vd */
     double table_base[HERS_N_TABLE];  /* _table: F_d(v) */
     double table_gain[HERS_N_TABLE];  /* _table: K(v) */

@@ -232,7 +232,21 @@ static int ctrl_init(const Ctrl *c, const Slave *S, PyErr *e) {
     return check_range("I_passive", c->I_passive, 0.0, c->I_max, "A", e);
 }
 
-typedef double Law(const Measurement *m, const Ctrl *c, const Hesa *h);
+/* Demand: what a law asks of the damper (control.Demand); kinds FORCE, SATURATED, SWITCH, CURRENT */
+typedef enum { D_FORCE, D_SATURATED, D_SWITCH, D_CURRENT } DemandKind;
+typedef struct {
+    DemandKind kind;
+    double value; /* F* [N]; 1.0 / 0.0 for SWITCH; a HESA current [A] for CURRENT */
+} Demand;
+
+static Demand demand_of(DemandKind kind, double value) {
+    Demand d;
+    d.kind = kind;
+    d.value = value;
+    return d;
+}
+
+typedef Demand Law(const Measurement *m, const Ctrl *c, const Hesa *h);
 
 /* _agree: a b > 0, by signs */
 static int agree(double a, double b) { return (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0); }
@@ -243,38 +257,70 @@ static double realise(double force, const Measurement *m, const Ctrl *c, const H
     return current_for_force(force, m->vd, c->I_max, h);
 }
 
-static double law_passive(const Measurement *m, const Ctrl *c, const Hesa *h) {
+/* _saturate: the current for a desired force by saturating its damping coefficient (SATURATED) */
+static double saturate(double force, const Measurement *m, const Ctrl *c, const Hesa *h) {
+    double vd = m->vd, c_min, c_max, p;
+    if (vd == 0.0) return 0.0;
+    c_min = uncontrolled_force(vd, h) / vd;
+    c_max = damper_force(vd, c->I_max, h) / vd;
+    p = -(force * vd); /* the spring's power k_s fd vd when force = -k_s fd */
+    if (p + c_min * vd * vd >= 0.0) return 0.0;
+    if (p + c_max * vd * vd <= 0.0) return c->I_max;
+    return current_for_force(force, vd, c->I_max, h);
+}
+
+/* hesa_current: the HESA current that realises a demand, clipped to [0, I_max] (a NaN gives the open circuit) */
+static double hesa_current(Demand d, const Measurement *m, const Ctrl *c, const Hesa *h) {
+    double i;
+    if (d.kind == D_FORCE)
+        i = realise(d.value, m, c, h);
+    else if (d.kind == D_SATURATED)
+        i = saturate(d.value, m, c, h);
+    else if (d.kind == D_SWITCH)
+        i = d.value != 0.0 ? c->I_max : 0.0;
+    else
+        i = d.value;
+    if (!(i > 0.0)) return 0.0;
+    return i > c->I_max ? c->I_max : i;
+}
+
+static Demand law_passive(const Measurement *m, const Ctrl *c, const Hesa *h) {
     (void)m;
     (void)h;
-    return c->I_passive;
+    return demand_of(D_CURRENT, c->I_passive);
 }
 
-static double law_npc(const Measurement *m, const Ctrl *c, const Hesa *h) {
-    if (m->fd * m->vd >= 0.0) return 0.0;
-    return current_for_force(-c->k_s * m->fd, m->vd, c->I_max, h);
+static Demand law_npc(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    (void)h;
+    if (m->fd * m->vd >= 0.0) return demand_of(D_FORCE, 0.0);
+    return demand_of(D_FORCE, -c->k_s * m->fd);
 }
 
-static double law_skyhook(const Measurement *m, const Ctrl *c, const Hesa *h) {
-    return realise(c->c_sky * (m->z2dot - c->alpha * m->z1dot), m, c, h);
+static Demand law_skyhook(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    (void)h;
+    return demand_of(D_FORCE, c->c_sky * (m->z2dot - c->alpha * m->z1dot));
 }
 
-static double law_groundhook(const Measurement *m, const Ctrl *c, const Hesa *h) {
-    return realise(-c->c_gnd * m->z1dot, m, c, h);
+static Demand law_groundhook(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    (void)h;
+    return demand_of(D_FORCE, -c->c_gnd * m->z1dot);
 }
 
-static double law_hybrid(const Measurement *m, const Ctrl *c, const Hesa *h) {
+static Demand law_hybrid(const Measurement *m, const Ctrl *c, const Hesa *h) {
     double vd = m->vd;
     double s_sky = agree(m->z2dot, vd) ? m->z2dot : 0.0;
     double s_gnd = agree(-m->z1dot, vd) ? -m->z1dot : 0.0;
-    return realise(c->c_hyb * (c->alpha_hyb * s_sky + (1.0 - c->alpha_hyb) * s_gnd), m, c, h);
-}
-
-static double law_add(const Measurement *m, const Ctrl *c, const Hesa *h) {
     (void)h;
-    return agree(m->z2ddot, m->vd) ? c->I_max : 0.0;
+    return demand_of(D_FORCE, c->c_hyb * (c->alpha_hyb * s_sky + (1.0 - c->alpha_hyb) * s_gnd));
 }
 
-static double law_sh_add(const Measurement *m, const Ctrl *c, const Hesa *h) {
+static Demand law_add(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    (void)c;
+    (void)h;
+    return demand_of(D_SWITCH, agree(m->z2ddot, m->vd) ? 1.0 : 0.0);
+}
+
+static Demand law_sh_add(const Measurement *m, const Ctrl *c, const Hesa *h) {
     double a = 2.0 * PY_PI * c->f_cross;
     int on;
     (void)h;
@@ -282,28 +328,23 @@ static double law_sh_add(const Measurement *m, const Ctrl *c, const Hesa *h) {
         on = agree(m->z2dot, m->vd);
     else
         on = agree(m->z2ddot, m->vd);
-    return on ? c->I_max : 0.0;
+    return demand_of(D_SWITCH, on ? 1.0 : 0.0);
 }
 
-static double law_pdd(const Measurement *m, const Ctrl *c, const Hesa *h) {
-    double vd = m->vd, c_min, c_max, p_fd;
-    if (vd == 0.0) return 0.0;
-    c_min = uncontrolled_force(vd, h) / vd;
-    c_max = damper_force(vd, c->I_max, h) / vd;
-    p_fd = c->k_s * m->fd * vd;
-    if (p_fd + c_min * vd * vd >= 0.0) return 0.0;
-    if (p_fd + c_max * vd * vd <= 0.0) return c->I_max;
-    return current_for_force(-c->k_s * m->fd, vd, c->I_max, h);
+static Demand law_pdd(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    (void)h;
+    return demand_of(D_SATURATED, -c->k_s * m->fd);
 }
 
-static double law_lqr(const Measurement *m, const Ctrl *c, const Hesa *h) {
-    double f = c->lqr_fd * m->fd + c->lqr_z2dot * m->z2dot + c->lqr_tire * m->tire_defl + c->lqr_z1dot * m->z1dot;
-    return realise(f, m, c, h);
+static Demand law_lqr(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    (void)h;
+    return demand_of(D_FORCE,
+                     c->lqr_fd * m->fd + c->lqr_z2dot * m->z2dot + c->lqr_tire * m->tire_defl + c->lqr_z1dot * m->z1dot);
 }
 
-static double law_npc_harvest(const Measurement *m, const Ctrl *c, const Hesa *h) {
-    double i_npc = law_npc(m, c, h), w = c->w_harvest, v_e, r, i_h;
-    if (w == 0.0 || m->vd == 0.0) return i_npc;
+static Demand law_npc_harvest(const Measurement *m, const Ctrl *c, const Hesa *h) {
+    double i_npc = hesa_current(law_npc(m, c, h), m, c, h), w = c->w_harvest, v_e, r, i_h;
+    if (w == 0.0 || m->vd == 0.0) return demand_of(D_CURRENT, i_npc);
     v_e = generator(m->vd, 0.0, h).emf;
     r = h->r_int;
     if (r == 0.0) {
@@ -312,7 +353,7 @@ static double law_npc_harvest(const Measurement *m, const Ctrl *c, const Hesa *h
         double x = v_e / (2.0 * r);
         i_h = x < c->I_max ? x : c->I_max; /* min(I_max, x) */
     }
-    return (1.0 - w) * i_npc + w * i_h;
+    return demand_of(D_CURRENT, (1.0 - w) * i_npc + w * i_h);
 }
 
 /* the registry of hers_fmu.control, by the ids of the controller parameter */
@@ -324,16 +365,65 @@ static Law *const LAWS[] = {
 };
 typedef char every_law_has_c_code[sizeof LAWS / sizeof LAWS[0] == N_controller ? 1 : -1];
 
-/* command_current: the law's current, clipped to [0, I_max] (a NaN becomes the open circuit) */
-static int command_current(const ModelDerived *d, const Measurement *m, double *out, PyErr *e) {
-    double i;
+/* control.IDEAL_AS: a law whose demand needs the HESA's generator runs another law on the ideal damper */
+static int32_t ideal_as(int32_t law) { return law == controller_npc_harvest ? controller_npc : law; }
+
+/* demand: the law's demand for a validated measurement */
+static int demand(int32_t law, const ModelDerived *d, const Measurement *m, Demand *out, PyErr *e) {
     if (measurement_validate(m, e)) return -1;
-    i = LAWS[d->law](m, &d->ctrl, &d->hesa);
-    if (!(i > 0.0))
-        *out = 0.0;
-    else
-        *out = i > d->ctrl.I_max ? d->ctrl.I_max : i;
+    *out = LAWS[law](m, &d->ctrl, &d->hesa);
     return 0;
+}
+
+/* command_current: the law's demand realised on the HESA */
+static int command_current(const ModelDerived *d, const Measurement *m, double *out, PyErr *e) {
+    Demand dm;
+    if (demand(d->law, d, m, &dm, e)) return -1;
+    *out = hesa_current(dm, m, &d->ctrl, &d->hesa);
+    return 0;
+}
+
+/* ------------------------------------------------------------------------------ hers_fmu.damper */
+/* IdealDamperParams.__post_init__ */
+static int ideal_init(const Ideal *p, const Slave *S, PyErr *e) {
+    PyStr m;
+    if (slave_check_fields(S, FIELDS_IdealDamperParams, N_FIELDS_IdealDamperParams, e)) return -1;
+    if (p->c_min <= p->c_max) return 0;
+    m = py_raise(e, PY_HERS_VALUE_ERROR);
+    ps_cat(&m, "c_min must be <= c_max (");
+    ps_repr(&m, p->c_max);
+    ps_cat(&m, " N s/m) but was ");
+    ps_repr(&m, p->c_min);
+    ps_cat(&m, " (N s/m)");
+    return -1;
+}
+
+/* ideal_force: the ideal semi-active damper's force for a demand at vd, and the coefficient it holds */
+static void ideal_force(Demand d, double vd, double i_max, const Ideal *p, double *force, double *held) {
+    double c;
+    if (d.kind == D_SWITCH) {
+        c = d.value != 0.0 ? p->c_max : p->c_min;
+    } else if (d.kind == D_CURRENT) {
+        double u = i_max > 0.0 ? d.value / i_max : 0.0;
+        c = u > 0.0 ? p->c_min + (u < 1.0 ? u : 1.0) * (p->c_max - p->c_min) : p->c_min;
+    } else if (vd == 0.0) {
+        *force = 0.0;
+        *held = p->c_min;
+        return;
+    } else {
+        double r = d.value / vd;
+        if (!(r > p->c_min)) { /* also a NaN */
+            c = p->c_min;
+        } else if (r >= p->c_max) {
+            c = p->c_max;
+        } else {
+            *force = d.value;
+            *held = r;
+            return;
+        }
+    }
+    *force = c * vd;
+    *held = c;
 }
 
 /* ------------------------------------------------------------------------------ the FMU */
@@ -395,7 +485,39 @@ static int mode_linear(Slave *S, PyErr *e) {
     return 0;
 }
 
-static Damper *const DAMPERS[] = {[damper_hesa] = mode_hesa, [damper_linear] = mode_linear};
+/* damper = ideal: the law's demand as a force clipped to [c_min, c_max] |vd|, its coefficient held over the
+ * step (HersController._ideal_damper) */
+static int mode_ideal(Slave *S, PyErr *e) {
+    ModelVariables *v = &S->s.v;
+    const ModelDerived *d = &S->s.d;
+    Measurement m;
+    Demand dm;
+    double vd, f, c;
+    int j;
+    m.fd = v->fd;
+    m.vd = v->vd;
+    m.z2dot = v->z2dot;
+    m.z1dot = v->z1dot;
+    m.z2ddot = v->z2ddot;
+    if (py_div(v->F_tire, v->k_t, &m.tire_defl, e)) return -1;
+    if (demand(d->law_ideal, d, &m, &dm, e)) return -1;
+    vd = m.vd;
+    ideal_force(dm, vd, d->ctrl.I_max, &d->ideal, &f, &c);
+    v->F = f;
+    v->I = 0.0;
+    v->dF_dvd = c;
+    v->F_0 = f - c * vd;
+    for (j = 0; j < HERS_N_TABLE; j++) *table_F(v, j) = c * d->table_vd[j];
+    v->P_mech = f * vd;
+    v->P_net = (v->k_s * m.fd + f) * vd;
+    v->P_elec = 0.0;
+    v->current_feasible = 1;
+    v->in_fit_range = 1;
+    return 0;
+}
+
+static Damper *const DAMPERS[] = {[damper_hesa] = mode_hesa, [damper_linear] = mode_linear,
+                                  [damper_ideal] = mode_ideal};
 typedef char every_damper_has_c_code[sizeof DAMPERS / sizeof DAMPERS[0] == N_damper ? 1 : -1];
 
 void model_init_hidden(ModelHidden *h) { h->none = 0; }
@@ -418,6 +540,8 @@ int model_configure(Slave *S, PyErr *e) {
     h->v_blend = v->v_blend, h->v_fit = v->v_fit, h->piston_area = v->piston_area, h->rod_area = v->rod_area;
     h->q_m = v->q_m, h->eta_m = v->eta_m, h->eta_v = v->eta_v, h->k_gen = v->k_gen, h->r_int = v->r_int;
     if (slave_check_fields(S, FIELDS_DamperParams, N_FIELDS_DamperParams, e)) return -1; /* values_of(DamperParams) */
+    d->ideal.c_min = v->c_min, d->ideal.c_max = v->c_max;
+    if (ideal_init(&d->ideal, S, e)) return -1;
     if (hesa_init(h, S, e)) return -1;
     c->I_passive = v->I_passive, c->I_max = v->I_max, c->c_sky = v->c_sky, c->alpha = v->alpha;
     c->k_s = v->k_s, c->c_gnd = v->c_gnd, c->c_hyb = v->c_hyb, c->alpha_hyb = v->alpha_hyb;
@@ -425,6 +549,7 @@ int model_configure(Slave *S, PyErr *e) {
     c->lqr_tire = v->lqr_tire, c->lqr_z1dot = v->lqr_z1dot, c->w_harvest = v->w_harvest;
     if (ctrl_init(c, S, e)) return -1;
     d->law = v->controller; /* law_name(controller): the setter admits only registered ids */
+    d->law_ideal = ideal_as(d->law);
     table_breakpoints(h, d->table_vd);
     for (j = 0; j < HERS_N_TABLE; j++) {
         d->table_base[j] = uncontrolled_force(d->table_vd[j], h);
