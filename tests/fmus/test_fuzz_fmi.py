@@ -1109,4 +1109,6 @@ print(json.dumps(out), flush=True)
 
 if __name__ == "__main__":
     sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the repository: cosim.master
+    from cosim.master import defuse_pythonfmu_exit
+    defuse_pythonfmu_exit()  # the child loads pythonfmu binaries: without it, exit aborts in ~1 run in 10
     child_main(sys.argv[1:])
