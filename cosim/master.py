@@ -20,6 +20,9 @@ Algorithms
 Communication points are t_k = t0 + k h (never accumulated).  Row k of the
 result holds the outputs at t_k: the state after the step that ended there.
 The fmi2* functions are called through ctypes with preallocated buffers.
+Initialization runs in Python; the step loop is `cosim.stepping`: every
+output in one buffer, and the loop in a small C kernel compiled at first use
+(the Python loop, with the same calls and numbers, where no compiler is).
 """
 import ctypes
 import math
