@@ -1,0 +1,294 @@
+"""Build the sanitizer harness, the libFuzzer target and the fuzz targets (clang 14 from Debian).
+
+    python -m fuzz.build OUT_DIR [TARGET ...]      # default: every target of TARGETS
+
+A *target* is a directory laid out like an unzipped FMU plus ``target.tbl`` (fuzz/model_table.py); its
+binaries/linux64/<id>.so is built with ``-fsanitize=address,undefined`` (LeakSanitizer is part of ASan)
+and libFuzzer's coverage instrumentation.  The engine (fuzz/fmi2_engine.c) knows an FMU only through
+target.tbl, so adding an FMU is one entry in TARGETS:
+
+* ``GuardTarget(model, inner)``: fmus/guard/fmi2guard.c compiled over ``inner``, either ``"stub"``
+  (fuzz/stub_fmi2.c, compiled with the guard's own generated tables) or ``"pythonfmu"`` (pythonfmu's
+  binary as it ships, with libpython loaded into the host).  ``model`` is a modelDescription.xml or a
+  callable that builds the pythonfmu FMU.
+* ``CTarget(name, sources, model_description, include_dirs, defines)``: an FMU written in C (the native
+  FMUs), compiled from its sources with the same flags.
+
+Tools, in OUT_DIR/bin: ``fmi2_harness`` (the battery, --replay, --cycles) and ``fmi2_fuzz`` (libFuzzer).
+``coverage=True`` builds the same with ``-fprofile-instr-generate -fcoverage-mapping`` instead of the
+fuzzer instrumentation (for llvm-cov reports of a corpus, fuzz/long_run.py).
+"""
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import sysconfig
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from fmus.guard.guard import GUARD_SOURCE, INNER_SUFFIX, find_fmi2_headers, generate_header  # noqa: E402
+from fuzz.model_table import write_table  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+CORPUS = HERE / "corpus"
+SUPPRESSIONS = HERE / "lsan_cpython.supp"
+
+SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g",
+            "-O1"]
+FUZZ_INSTRUMENT = ["-fsanitize=fuzzer-no-link"]
+COVERAGE = ["-fprofile-instr-generate", "-fcoverage-mapping"]
+APT_PACKAGES = "clang-14 libclang-rt-14-dev"
+
+__all__ = ["TARGETS", "GuardTarget", "CTarget", "clang", "build_tools", "build_target", "libpython",
+           "sanitizer_env", "SUPPRESSIONS", "CORPUS"]
+
+
+class BuildError(RuntimeError):
+    """A compiler or a tool is missing, or a compilation failed (the message has the compiler's output)."""
+
+
+def clang() -> str:
+    """Path of clang (clang-14 from Debian, or any clang on PATH) with the sanitizer runtimes."""
+    for name in ("clang-14", "clang"):
+        path = shutil.which(name)
+        if path:
+            return path
+    raise BuildError(f"clang not found: apt-get install {APT_PACKAGES}")
+
+
+def llvm_tool(name: str) -> str:
+    for cand in (f"{name}-14", name):
+        path = shutil.which(cand)
+        if path:
+            return path
+    raise BuildError(f"{name} not found: apt-get install llvm-14")
+
+
+def libpython() -> str:
+    """The shared libpython of this interpreter (pythonfmu's binary resolves Py* from the host)."""
+    name = sysconfig.get_config_var("INSTSONAME") or sysconfig.get_config_var("LDLIBRARY")
+    path = Path(sysconfig.get_config_var("LIBDIR") or "") / name
+    if not path.is_file():
+        raise BuildError(f"this Python has no shared libpython ({path}); pythonfmu needs one")
+    return str(path)
+
+
+def _run(cmd: list[str], what: str) -> None:
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise BuildError(f"{what}: {Path(cmd[0]).name} failed (exit {proc.returncode}):\n{' '.join(cmd)}\n"
+                         f"{proc.stderr}")
+
+
+def _instrument(coverage: bool) -> list[str]:
+    return SANITIZE + (COVERAGE if coverage else FUZZ_INSTRUMENT)
+
+
+def build_tools(out: Path, coverage: bool = False) -> dict[str, Path]:
+    """fmi2_harness (and, unless coverage, fmi2_fuzz) in out/bin."""
+    out = Path(out) / "bin"
+    out.mkdir(parents=True, exist_ok=True)
+    cc, inc = clang(), find_fmi2_headers()
+    common = [cc, "-std=c99", "-Wall", "-Wextra", "-Wno-unused-parameter", f"-I{inc}", f"-I{HERE}"]
+    engine = [str(HERE / "fmi2_engine.c")]
+    tools = {"harness": out / "fmi2_harness"}
+    # libstdc++ loaded at start-up: ASan's __cxa_throw interceptor must find it before pythonfmu's C++
+    # library (dlopen'ed later) throws
+    cxx = ["-Wl,--push-state,--no-as-needed", "-lstdc++", "-Wl,--pop-state"]
+    _run(common + _instrument(coverage) + ["-o", str(tools["harness"]), str(HERE / "fmi2_harness.c"), *engine,
+                                            "-ldl", "-lm", *cxx], "fmi2_harness")
+    if not coverage:
+        # the host is compiled without coverage instrumentation: libFuzzer is to follow the FMU's
+        # branches, not the harness's own (the FMU binary is built with -fsanitize=fuzzer-no-link)
+        tools["fuzz"] = out / "fmi2_fuzz"
+        objs = []
+        for src in (HERE / "fmi2_fuzz.c", *engine):
+            obj = out / (Path(src).stem + ".o")
+            _run(common + SANITIZE + ["-c", "-o", str(obj), str(src)], f"fmi2_fuzz ({Path(src).name})")
+            objs.append(str(obj))
+        _run([cc, *SANITIZE, "-fsanitize=fuzzer", "-o", str(tools["fuzz"]), *objs, "-ldl", "-lm", *cxx],
+             "fmi2_fuzz")
+    return tools
+
+
+def _compile_so(sources: list[Path], out: Path, includes: list[Path], defines: list[str], coverage: bool,
+                what: str) -> None:
+    cmd = [clang(), "-std=c99", "-shared", "-fPIC", "-fvisibility=hidden", "-Wall", "-Wextra",
+           "-Wno-unused-parameter", "-Wno-unused-function", *_instrument(coverage),
+           *[f"-I{d}" for d in includes], *[f"-D{d}" for d in defines], "-o", str(out),
+           *[str(s) for s in sources], "-ldl", "-lm", "-lpthread"]
+    _run(cmd, what)
+
+
+# ------------------------------------------------------------------------------------------ targets
+@dataclass
+class GuardTarget:
+    """The guard over an inner library: ``"stub"`` or ``"pythonfmu"``."""
+
+    model: Path | Callable[[Path], Path]  # modelDescription.xml, or builds an FMU into a folder
+    inner: str
+    summary: str = ""
+
+    def build(self, out: Path, coverage: bool = False) -> Path:
+        out.mkdir(parents=True, exist_ok=True)
+        if callable(self.model):
+            with tempfile.TemporaryDirectory(prefix="fuzz_fmu_") as tmp:
+                fmu = self.model(Path(tmp))
+                with zipfile.ZipFile(fmu) as z:
+                    z.extractall(out)
+        else:
+            shutil.copy2(self.model, out / "modelDescription.xml")
+            (out / "resources").mkdir(exist_ok=True)
+            # the guard checks that the resources folder is pythonfmu's (it names the slave module)
+            (out / "resources" / "slavemodule.txt").write_text("stub\n", encoding="ascii")
+        md = (out / "modelDescription.xml").read_bytes()
+        import xml.etree.ElementTree as ET
+
+        ident = ET.fromstring(md).find("CoSimulation").get("modelIdentifier")
+        lib = out / "binaries" / "linux64"
+        lib.mkdir(parents=True, exist_ok=True)
+        inner = lib / f"{ident}{INNER_SUFFIX}.so"
+        with tempfile.TemporaryDirectory(prefix="fuzz_guard_") as tmp:
+            (Path(tmp) / "guard_tables.h").write_text(generate_header(md), encoding="ascii")
+            includes = [Path(tmp), find_fmi2_headers()]
+            defines = ['GUARD_TABLES_HEADER="guard_tables.h"']
+            if self.inner == "stub":
+                _compile_so([HERE / "stub_fmi2.c"], inner, includes, defines, coverage, f"stub for {ident}")
+            elif self.inner == "pythonfmu":
+                plain = lib / f"{ident}.so"
+                if not inner.exists():
+                    plain.replace(inner)  # pythonfmu's binary, as it ships
+            else:
+                raise ValueError(f"inner must be 'stub' or 'pythonfmu' but was {self.inner!r}")
+            _compile_so([GUARD_SOURCE], lib / f"{ident}.so", includes, defines, coverage,
+                        f"guard for {ident}")
+        options = {"stateformat": "hgs1", "literallog": "1", "foreign": "1", "utf8": "1"}
+        if self.inner == "stub":
+            options["stub"] = "1"
+        else:
+            options["libpython"] = libpython()
+        write_table(out, options)
+        return out
+
+
+@dataclass
+class CTarget:
+    """An FMU written in C, compiled from its sources with the sanitizers (a native FMU).
+
+    ``options`` go to target.tbl: e.g. {"stateformat": "..."} if the FMU seals its serialized states
+    (then every corrupted state must be refused), {"foreign": "1"} if it promises to recognise foreign
+    pointers."""
+
+    name: str  # modelIdentifier
+    sources: list[Path]
+    model_description: Path
+    include_dirs: list[Path] = field(default_factory=list)
+    defines: list[str] = field(default_factory=list)
+    resources: Path | None = None
+    options: dict[str, str] = field(default_factory=dict)
+    summary: str = ""
+
+    def build(self, out: Path, coverage: bool = False) -> Path:
+        out.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(self.model_description, out / "modelDescription.xml")
+        if self.resources is not None:
+            shutil.copytree(self.resources, out / "resources", dirs_exist_ok=True)
+        else:
+            (out / "resources").mkdir(exist_ok=True)
+        lib = out / "binaries" / "linux64"
+        lib.mkdir(parents=True, exist_ok=True)
+        _compile_so(self.sources, lib / f"{self.name}.so", [*self.include_dirs, find_fmi2_headers()],
+                    self.defines, coverage, self.name)
+        write_table(out, self.options)
+        return out
+
+
+def _guard_test_slave(dest: Path) -> Path:
+    """The guard's pythonfmu test slave (fmus/guard/_testslave), built as tests/test_guard.py does."""
+    from pythonfmu.builder import FmuBuilder
+
+    slave = ROOT / "fmus" / "guard" / "_testslave" / "GuardTestSlave.py"
+    return Path(FmuBuilder.build_FMU(slave, dest=dest, canGetAndSetFMUstate=True, canSerializeFMUstate=True))
+
+
+def _project_fmu(name: str) -> Callable[[Path], Path]:
+    def build(dest: Path) -> Path:
+        from fmus.build import build as build_fmu
+
+        return Path(build_fmu(name, dest, guard=False))
+    return build
+
+
+TARGETS: dict[str, GuardTarget | CTarget] = {
+    # the guard's own logic at full speed, with faults of the inner library on demand
+    "guard_stub": GuardTarget(HERE / "models" / "GuardStub.xml", "stub",
+                              "fmi2guard.c over the C stub, every capability flag on"),
+    # end to end: the guard over pythonfmu's binary and CPython, on the guard's test slave
+    "guard_pythonfmu": GuardTarget(_guard_test_slave, "pythonfmu",
+                                   "fmi2guard.c over pythonfmu 0.7 and CPython (GuardTestSlave)"),
+    # the project's FMUs as shipped on linux64 (the battery and the leak per cycle; too slow to fuzz)
+    "HersController": GuardTarget(_project_fmu("HersController"), "pythonfmu", "HersController, guarded"),
+    "QuarterCar": GuardTarget(_project_fmu("QuarterCar"), "pythonfmu", "QuarterCar, guarded"),
+    "Road": GuardTarget(_project_fmu("Road"), "pythonfmu", "Road, guarded"),
+    # native FMUs: one CTarget each, e.g.
+    # "HersControllerNative": CTarget("HersControllerNative",
+    #     sources=[ROOT / "fmus/native/HersController/model.c", ROOT / "fmus/native/src/fmi2.c"],
+    #     model_description=ROOT / "fmus/native/HersController/modelDescription.xml",
+    #     include_dirs=[ROOT / "fmus/native/src"], defines=["FMI_VERSION=2"]),
+}
+
+#: Targets the libFuzzer smoke run (tests) and the long run (fuzz/long_run.py) fuzz.
+FUZZ_TARGETS = ("guard_stub", "guard_pythonfmu")
+
+
+def build_target(name: str, out: Path, coverage: bool = False) -> Path:
+    """Build TARGETS[name] into out/name (returned)."""
+    return TARGETS[name].build(Path(out) / name, coverage)
+
+
+def sanitizer_env(target_dir: Path, base: dict | None = None) -> dict:
+    """Environment for running a tool on a target: sanitizer options, LSan suppressions for CPython."""
+    import os
+
+    env = dict(os.environ if base is None else base)
+    env.setdefault("ASAN_OPTIONS", "detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=1:"
+                   "strict_string_checks=1:check_initialization_order=1")
+    env.setdefault("UBSAN_OPTIONS", "print_stacktrace=1:halt_on_error=1")
+    lsan = "print_suppressions=0"
+    if "option libpython" in (Path(target_dir) / "target.tbl").read_text():
+        lsan += f":suppressions={SUPPRESSIONS}"
+        env.setdefault("PYTHONMALLOC", "malloc")  # every Python allocation visible to ASan
+    env.setdefault("LSAN_OPTIONS", lsan)
+    env["HERS_FUZZ_TARGET"] = str(target_dir)
+    return env
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", type=Path)
+    ap.add_argument("targets", nargs="*", default=list(TARGETS))
+    ap.add_argument("--coverage", action="store_true", help="llvm-cov instrumentation instead of libFuzzer's")
+    args = ap.parse_args(argv)
+    try:
+        for tool, path in build_tools(args.out, args.coverage).items():
+            print(f"built {path}")
+        for name in args.targets:
+            print(f"built {build_target(name, args.out, args.coverage)}")
+    except (BuildError, KeyError) as e:
+        print(f"fuzz.build: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

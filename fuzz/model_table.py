@@ -1,0 +1,115 @@
+"""The C harness's view of an FMU: a flat text table written from its modelDescription.xml.
+
+The sanitizer harness and the fuzz target (``fuzz/fmi2_engine.c``) know nothing of a particular FMU: they
+read ``target.tbl`` from the target directory at start-up.  One line per fact, fields separated by single
+spaces; strings that may contain spaces are hex-encoded (``-`` for "absent"):
+
+    fmiVersion 2.0
+    modelIdentifier GuardTestSlave
+    guid <hex of the GUID>
+    flag canGetAndSetFMUstate 1            (also canSerializeFMUstate, providesDirectionalDerivative,
+                                            canInterpolateInputs, maxOutputDerivativeOrder)
+    category <hex of a log category name>
+    var <type> <vr> <causality> <variability> <initial> <start> <min> <max> <hex of the name>
+    option <key> <value>                   (added by fuzz/build.py: libpython, stateformat, stub, literallog)
+
+``type`` is the FMI 2.0 element name (Real, Integer, Boolean, String; Enumeration is written as Integer)
+or, for an FMI 3.0 model description, the FMI 3.0 one (Float64, Int32, Boolean, String, Binary, ...), so
+that an FMI 3.0 harness reads the same format.  ``start`` of a String is hex-encoded; numbers are written
+with ``repr`` (17 significant digits).  ``initial`` is the FMI default when the attribute is absent.
+"""
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+__all__ = ["table_text", "write_table"]
+
+_FMI2_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration")
+_FMI3_TYPES = ("Float32", "Float64", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64",
+               "UInt64", "Boolean", "String", "Binary", "Enumeration", "Clock")
+_FLAGS = ("canGetAndSetFMUstate", "canSerializeFMUstate", "providesDirectionalDerivative",
+          "canInterpolateInputs", "maxOutputDerivativeOrder")
+
+
+def _hex(text: str | None) -> str:
+    return "-" if text is None else (text.encode("utf-8").hex() or "00")
+
+
+def _default_initial(causality: str, variability: str) -> str:
+    """FMI 2.0 section 2.2.7 (FMI 3.0 table 22 gives the same defaults for these cases)."""
+    if causality == "parameter" or (causality in ("output", "local") and variability == "constant"):
+        return "exact"
+    if causality in ("calculatedParameter", "output", "local"):
+        return "calculated"
+    return "-"  # input, independent (FMI 2.0: no initial)
+
+
+def _flag(el: ET.Element, name: str) -> str:
+    value = el.get(name)
+    if name == "maxOutputDerivativeOrder":
+        return str(int(value or 0))
+    return "1" if (value or "false").strip().lower() in ("true", "1") else "0"
+
+
+def _number(text: str | None, is_string: bool) -> str:
+    if text is None:
+        return "-"
+    if is_string:
+        return _hex(text)
+    text = text.strip()
+    if text.lower() in ("true", "false"):
+        return "1" if text.lower() == "true" else "0"
+    return repr(float(text)) if any(c in text for c in ".eEnN") else str(int(text))
+
+
+def table_text(model_description: bytes | str, options: dict[str, str] | None = None) -> str:
+    """The text of target.tbl for one modelDescription.xml (FMI 2.0 or 3.0, co-simulation)."""
+    root = ET.fromstring(model_description)
+    version = root.get("fmiVersion", "")
+    if not version.startswith(("2.", "3.")):
+        raise ValueError(f"fmiVersion must be 2.x or 3.x but was {version!r}")
+    cs = root.find("CoSimulation")
+    if cs is None:
+        raise ValueError("modelDescription.xml has no <CoSimulation> element")
+    guid = root.get("guid") if version.startswith("2.") else root.get("instantiationToken")
+    lines = [f"fmiVersion {version}", f"modelIdentifier {cs.get('modelIdentifier')}", f"guid {_hex(guid)}"]
+    lines += [f"flag {name} {_flag(cs, name)}" for name in _FLAGS]
+    lines += [f"category {_hex(c.get('name'))}" for c in root.iter("Category") if c.get("name")]
+    variables = root.find("ModelVariables")
+    for el in (variables if variables is not None else []):
+        if version.startswith("2."):
+            if el.tag != "ScalarVariable":
+                continue
+            type_el = next((c for c in el if c.tag in _FMI2_TYPES), None)
+            if type_el is None:
+                raise ValueError(f"variable {el.get('name')!r} has no type element")
+            vtype = "Integer" if type_el.tag == "Enumeration" else type_el.tag
+        else:
+            if el.tag not in _FMI3_TYPES:
+                continue
+            type_el, vtype = el, el.tag
+        causality = el.get("causality", "local")
+        variability = el.get("variability", "continuous" if vtype in ("Real", "Float64", "Float32")
+                             else "discrete")
+        initial = el.get("initial") or _default_initial(causality, variability)
+        is_string = vtype in ("String", "Binary")
+        start = type_el.get("start")
+        if start is None and is_string:  # FMI 3.0 writes <Start value="..."/> children
+            child = type_el.find("Start")
+            start = child.get("value") if child is not None else None
+        lines.append(" ".join([
+            "var", vtype, str(int(el.get("valueReference"))), causality, variability, initial,
+            _number(start, is_string), _number(type_el.get("min"), False),
+            _number(type_el.get("max"), False), _hex(el.get("name", ""))]))
+    for key, value in (options or {}).items():
+        lines.append(f"option {key} {value}")
+    return "\n".join(lines) + "\n"
+
+
+def write_table(target_dir: Path, options: dict[str, str] | None = None) -> Path:
+    """Write target_dir/target.tbl from target_dir/modelDescription.xml."""
+    target_dir = Path(target_dir)
+    out = target_dir / "target.tbl"
+    out.write_text(table_text((target_dir / "modelDescription.xml").read_bytes(), options), encoding="ascii")
+    return out
