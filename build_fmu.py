@@ -9,6 +9,10 @@
     python build_fmu.py --native --fmi 3     # native C FMUs, FMI 3.0: fmus/native/fmi3/*.fmu and the two SSPs
     python build_fmu.py --native --system    # also fmus/native/HersSystem.fmu (FMI 3.0 with --fmi 3: fmus/native/fmi3/)
     python build_fmu.py --native --cross-check   # the native FMUs' sets, fmus/native/cross-check/ (FMI 2.0 only)
+    python build_fmu.py --native --platforms x86_64-linux,x86_64-windows   # only these binaries
+
+The native FMUs carry every platform whose toolchain is here (fmus/native/platforms.py: zig cc, mingw-w64);
+a platform without one is left out of every FMU, and one line names it and the toolchain it needs.
 
 HersSystem.ssp connects every signal of docs/interface.md (the implicit coupling and the measured
 signals too); HersSystemPlain.ssp only the minimal contract, for swapping a vendor block into a
@@ -37,6 +41,9 @@ def parser():
                     help="build OUT/HersSystem.fmu from OUT/HersSystem.ssp with fmucontainer (fmus/system.py)")
     ap.add_argument("--native", action="store_true", help="build the native C FMUs (no Python on the host)")
     ap.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version of the native FMUs (default 2)")
+    ap.add_argument("--platforms", metavar="LIST",
+                    help="native only: comma-separated platforms (FMI 3.0 tuples such as x86_64-windows, or FMI 2.0 "
+                         "folders such as win64), or 'all' (default: every platform whose toolchain is here)")
     return ap
 
 
@@ -54,12 +61,25 @@ def main(argv=None):
         print("build_fmu.py: --fmi 3 needs --native (the pythonfmu build is FMI 2.0 only); use --native --fmi 3, "
               "with --system for the FMI 3.0 container", file=sys.stderr)
         return 2
+    if args.platforms is not None and not args.native:
+        print("build_fmu.py: --platforms needs --native (the pythonfmu build carries pythonfmu's own linux64 and "
+              "win64 binaries)", file=sys.stderr)
+        return 2
     if args.native:
-        from fmus.native.build import NATIVE_DIR, build_all_native
+        from fmus.native import platforms as P
+        from fmus.native.build import NATIVE_DIR, build_all_native, buildable, skipped_line
         out = Path(args.out or (NATIVE_DIR if args.fmi == 2 else NATIVE_DIR / "fmi3"))
+        try:
+            requested = None if args.platforms in (None, "all") else P.parse_platforms(args.platforms, args.fmi)
+            plan, skipped = buildable(args.fmi, requested)
+        except (ValueError, BuildError) as e:
+            print(f"build_fmu.py: {e}", file=sys.stderr)
+            return 2
+        if skipped:
+            print(f"build_fmu.py: {skipped_line(skipped, args.fmi)}", file=sys.stderr)
 
         def build_named(names):
-            return build_all_native(out, args.fmi, names)
+            return build_all_native(out, args.fmi, names, platforms=[p for p, _ in plan])
     else:
         out = Path(args.out or ROOT / "fmus")
 

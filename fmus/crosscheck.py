@@ -353,12 +353,14 @@ def _place_fmus(selected, root, fmu_dir):
             build(case.base, d, variant=case.variant)
     if native:
         from fmus.native import interface
+        from fmus.native import platforms as P
         from fmus.native.build import build_native
 
         ifaces = [interface.describe(case.base, case.variant) for case, _ in native]  # imports: one at a time
         with ThreadPoolExecutor(max_workers=max(1, min(len(native), os.cpu_count() or 1))) as pool:
-            list(pool.map(lambda job: build_native(job[0][0].base, job[0][1], 2, job[1], job[0][0].variant),
-                          zip(native, ifaces)))
+            # the sets are linux64 ones (their folder says so): the variants carry that binary only
+            list(pool.map(lambda job: build_native(job[0][0].base, job[0][1], 2, job[1], job[0][0].variant,
+                                                   platforms=[P.HOST]), zip(native, ifaces)))
 
 
 def build_cross_check(root, fmu_dir=None, only=None, case_list=None, build="pythonfmu"):

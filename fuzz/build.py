@@ -259,9 +259,10 @@ def binary_of(target_dir: Path) -> Path:
 
 def _native_fmu3(name: str) -> Callable[[Path], Path]:
     def build(dest: Path) -> Path:
+        from fmus.native import platforms as P
         from fmus.native.build import build_native
 
-        return Path(build_native(name, dest, fmi_version=3))
+        return Path(build_native(name, dest, fmi_version=3, platforms=[P.HOST]))  # the host runs this one
     return build
 
 
@@ -280,9 +281,10 @@ def native_fmi3_target(name: str) -> CTarget:
 
 def _native_fmu2(name: str) -> Callable[[Path], Path]:
     def build(dest: Path) -> Path:
+        from fmus.native import platforms as P
         from fmus.native.build import build_native
 
-        return Path(build_native(name, dest, fmi_version=2))
+        return Path(build_native(name, dest, fmi_version=2, platforms=[P.HOST]))  # the host runs this one
     return build
 
 

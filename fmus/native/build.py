@@ -9,12 +9,20 @@ For each model (HersController, QuarterCar, Road) the interface is read from its
   model_interface.h and fmi_version.h (the compile-time switch FMI_VERSION), for FMI 2.0 the guard
   fmus/guard/fmi2guard.c and its generated guard_tables.h; and sources/buildDescription.xml (the FMI 3.0
   build description, which FMI 2.0.4 adopted; the FMI 2.0 model description also lists <SourceFiles>);
-* binaries/linux64 (FMI 2.0) or binaries/x86_64-linux (FMI 3.0): compiled here with gcc, libc and libm
-  only, -ffp-contract=off (no fused multiply-add: the results must be those of the Python build);
+* binaries/<platform>/ for every platform of fmus/native/platforms.py whose toolchain is here (FMI 2.0:
+  linux64, win64, win32, darwin64; FMI 3.0: x86_64-linux, aarch64-linux, x86_64-windows, x86-windows,
+  x86_64-darwin, aarch64-darwin), cross-compiled from the same sources/, libc and libm only,
+  -ffp-contract=off (no fused multiply-add: the results must be those of the Python build);
+* sources/CMakeLists.txt, for an embedded or IDE toolchain;
 * documentation/index.html and documentation/licenses/.
 
     build_native("Road", "fmus/native")            # fmus/native/Road.fmu, FMI 2.0
     build_native("Road", "fmus/native/fmi3", 3)    # FMI 3.0
+    build_native("Road", "out", 3, platforms=[P.HOST])   # only this machine's binary
+
+A platform whose toolchain is missing is left out of every FMU of the build, and `build_all_native` says
+so in one line (`skipped`); a platform that was asked for by name and cannot be built is an error.  A
+compiler error on any platform is a BuildError and no FMU is written.
 """
 from __future__ import annotations
 
@@ -22,7 +30,6 @@ import hashlib
 import html
 import os
 import shutil
-import subprocess
 import tempfile
 import zipfile
 from pathlib import Path
@@ -31,12 +38,13 @@ from xml.dom.minidom import parseString
 
 from fmus.build import MODELS, BuildError
 from fmus.native import interface as I
+from fmus.native import platforms as P
 
 HERE = Path(__file__).resolve().parent
 SRC = HERE / "src"
 GUARD_SOURCE = HERE.parent / "guard" / "fmi2guard.c"
 
-__all__ = ["build_native", "build_all_native", "NATIVE_DIR", "source_files", "COMPILE_FLAGS"]
+__all__ = ["build_native", "build_all_native", "buildable", "NATIVE_DIR", "source_files", "COMPILE_FLAGS"]
 
 NATIVE_DIR = I.ROOT / "fmus" / "native"
 
@@ -44,10 +52,9 @@ NATIVE_DIR = I.ROOT / "fmus" / "native"
 SHARED = ["hers_slave.c", "pyfmt.c", "pyerr.c", "pyrandom.c", "hers_slave.h", "hers_types.h", "pyfmt.h", "pyerr.h",
           "pyrandom.h", "strict_fp.h"]
 BY_VERSION = {2: ["fmi2_native.c", "fmi2_inner.c"], 3: ["fmi3_api.c"]}
-#: gcc flags of the binaries built here.  No -ffast-math, no FMA contraction, only libc and libm.
-COMPILE_FLAGS = ["-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden", "-ffp-contract=off",
-                 "-fno-fast-math", "-Wall", "-Wextra", "-Wno-unused-parameter", "-Werror=implicit-function-declaration"]
-PLATFORM_DIR = {2: "linux64", 3: "x86_64-linux"}
+#: Flags of the binaries built here (every platform; fmus/native/platforms.py adds each one's own).
+COMPILE_FLAGS = P.COMMON_FLAGS
+PLATFORM_DIR = {2: P.HOST.fmi2, 3: P.HOST.name}  # this machine's folder
 
 
 def source_files(fmi_version: int) -> list[str]:
@@ -101,7 +108,7 @@ def build_description(name: str, fmi_version: int) -> bytes:
     return _pretty(root)
 
 
-def _documentation(iface: I.Interface, fmi_version: int, guid: str) -> str:
+def _documentation(iface: I.Interface, fmi_version: int, guid: str, binaries) -> str:
     rows = []
     for v in iface.variables:
         rng = ""
@@ -114,7 +121,10 @@ def _documentation(iface: I.Interface, fmi_version: int, guid: str) -> str:
         rows.append("<tr>" + "".join(f"<td>{html.escape(str(x))}</td>" for x in (
             v.name, v.vr, v.causality, v.kind, v.unit or "", v.value if v.causality != "output" else "", rng,
             v.description)) + "</tr>")
-    platform = PLATFORM_DIR[fmi_version]
+    platform = ", ".join(P.folder(p, fmi_version) for p, _ in binaries)
+    bins = "\n".join(f"<tr><td>binaries/{html.escape(P.folder(p, fmi_version))}</td><td>{html.escape(t.name)}</td>"
+                     f"<td>{html.escape(p.zig_target if t.name == 'zig cc' else p.name)}</td>"
+                     f"<td>{html.escape(RUN_TEXT[p.runs])}</td></tr>" for p, t in binaries)
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{html.escape(iface.name)} (native, FMI {fmi_version}.0)</title>
 <style>body{{font-family:sans-serif;max-width:70em}} td,th{{border:1px solid #999;padding:2px 6px}}
@@ -125,13 +135,19 @@ table{{border-collapse:collapse}}</style>
 <p>Part of hers-fmu (MIT licence, <a href="licenses/hers-fmu.txt">licenses/hers-fmu.txt</a>). This FMU is a C99
 implementation of the same model as the pythonfmu build of hers-fmu: the same variables, value references,
 units, ranges and start values, the same numbers (tested to 1e-12 and bit for bit where the operations are the
-same) and the same error messages. It needs no Python: the binary ({html.escape(platform)}) uses only libc and
+same) and the same error messages. It needs no Python: each binary ({html.escape(platform)}) uses only libc and
 libm. GUID / instantiation token {html.escape(guid)}.</p>
+<h2>Binaries</h2>
+<table><tr><th>folder</th><th>toolchain</th><th>target</th><th>how hers-fmu tests it</th></tr>
+{bins}
+</table>
 <p>Sign conventions: F &gt; 0 in tension (acts -F on the body, +F on the wheel), vd = z2dot - z1dot &gt; 0 in
 extension, displacements up positive, SI units.</p>
 <h2>Building from the sources</h2>
 <p><code>sources/</code> holds every file needed; <code>sources/buildDescription.xml</code> lists the files
-to compile. With FMPy: <code>fmpy compile {html.escape(iface.name)}.fmu</code>. By hand (the FMI
+to compile, and <code>sources/CMakeLists.txt</code> builds them with CMake and any C99 toolchain
+(<code>cmake -S sources -B build -DFMI_HEADERS=&lt;folder of the FMI headers&gt;</code>). With FMPy:
+<code>fmpy compile {html.escape(iface.name)}.fmu</code>. By hand (the FMI
 {fmi_version}.0 headers on the include path):
 <code>cc -std=c99 -O2 -shared -fPIC -ffp-contract=off -Isources
 {' '.join('sources/' + f for f in source_files(fmi_version))}
@@ -174,21 +190,98 @@ def licenses(fmi_version: int) -> dict:
     return {"hers-fmu.txt": project_license(), headers: _headers_notice(fmi_version), "README.txt": readme}
 
 
-def _compile(stage: Path, out: Path, fmi_version: int) -> None:
-    gcc = shutil.which("gcc")
-    if gcc is None:
-        raise BuildError("gcc not found: the native FMUs are compiled with gcc")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    cmd = [gcc, *COMPILE_FLAGS, f"-I{stage}", f"-I{_fmi_headers(fmi_version)}",
-           *[str(stage / f) for f in source_files(fmi_version)], "-o", str(out), "-Wl,-z,defs", "-lm"]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0 or not out.is_file():
-        raise BuildError(f"gcc failed to compile {out.name} (exit {proc.returncode}):\n{proc.stderr}")
+#: How the tests of hers-fmu run each platform's binary (Platform.runs), as the documentation says it.
+RUN_TEXT = {"native": "run natively (x86-64 Linux)", "wine": "run under wine", "qemu-aarch64": "run under qemu-aarch64",
+            "not run": "built and checked (Mach-O, architecture, entry points, imports), not run"}
+
+
+def buildable(fmi_version: int, requested=None):
+    """([(platform, toolchain)], [skipped platforms]) of this machine for `fmi_version`.
+
+    `requested` (platforms, default every platform of the version): a requested platform without a toolchain
+    is a BuildError naming what to install; without `requested`, it is only skipped.
+    """
+    wanted = list(requested) if requested else [p for p in P.PLATFORMS if p.folder(fmi_version)]
+    plan, skipped = [], []
+    for p in wanted:
+        if p.folder(fmi_version) is None:
+            raise BuildError(f"FMI {fmi_version}.0 has no binaries folder for {p.name}")
+        t = P.toolchain_for(p)
+        if t is not None:
+            plan.append((p, t))
+        elif requested or p is P.HOST:
+            raise BuildError(f"no toolchain for {p.name}: install {P.missing_tool(p)}")
+        else:
+            skipped.append(p)
+    return plan, skipped
+
+
+def skipped_line(skipped, fmi_version: int) -> str:
+    """The one line that names the platforms a build left out and the toolchains it lacked."""
+    tools = sorted({P.missing_tool(p) for p in skipped})
+    return (f"FMI {fmi_version}.0: skipped {', '.join(P.folder(p, fmi_version) for p in skipped)} "
+            f"(no toolchain: install {'; '.join(tools)})")
+
+
+def cmake_lists(model: str, fmi_version: int) -> str:
+    """sources/CMakeLists.txt: the buildDescription's files and rules as a CMake project."""
+    files = " ".join(source_files(fmi_version))
+    header = "fmi2Functions.h, fmi2FunctionTypes.h, fmi2TypesPlatform.h" if fmi_version == 2 else \
+        "fmi3Functions.h, fmi3FunctionTypes.h, fmi3PlatformTypes.h"
+    return f"""# CMakeLists.txt of {model} (FMI {fmi_version}.0 co-simulation), generated by hers-fmu's native build.
+# The same files and definitions as buildDescription.xml; C99, libc and libm only.
+#   cmake -S sources -B build -DFMI_HEADERS=<folder of {header.split(",")[0]}> [-DCMAKE_TOOLCHAIN_FILE=...]
+#   cmake --build build --config Release   # {model}.so / .dll / .dylib: put it under binaries/<platform>/
+cmake_minimum_required(VERSION 3.13)
+project({model} C)
+set(FMI_HEADERS "" CACHE PATH "folder of the importer's FMI {fmi_version}.0 headers ({header})")
+if(NOT EXISTS "${{FMI_HEADERS}}/{header.split(",")[0]}")
+  message(FATAL_ERROR "FMI_HEADERS must be the folder of {header.split(",")[0]} but was '${{FMI_HEADERS}}'")
+endif()
+add_library({model} SHARED {files})
+set_target_properties({model} PROPERTIES PREFIX "" C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                      C_VISIBILITY_PRESET hidden)
+target_include_directories({model} PRIVATE "${{CMAKE_CURRENT_SOURCE_DIR}}" "${{FMI_HEADERS}}")
+target_compile_definitions({model} PRIVATE FMI_VERSION={fmi_version})
+if(MSVC)
+  target_compile_options({model} PRIVATE /fp:precise)
+else()
+  # the numbers of every platform are IEEE double arithmetic as written: no FMA contraction, no fast-math
+  target_compile_options({model} PRIVATE -ffp-contract=off -fno-fast-math)
+  if(CMAKE_SIZEOF_VOID_P EQUAL 4 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(i.86|x86|X86|AMD64|x86_64)$")
+    target_compile_options({model} PRIVATE -msse2 -mfpmath=sse)  # double in SSE2, not x87's 80 bits
+  endif()
+  if(NOT WIN32 AND NOT APPLE)
+    target_link_libraries({model} PRIVATE m)
+  endif()
+endif()
+"""
+
+
+def _compile_all(stage: Path, root: Path, model: str, fmi_version: int, plan) -> None:
+    """Compile every platform of `plan` into root/binaries/<folder>/, side by side; BuildError on any failure."""
+    from concurrent.futures import ThreadPoolExecutor
+    includes = [stage, _fmi_headers(fmi_version)]
+    files = [stage / f for f in source_files(fmi_version)]
+
+    def one(job):
+        p, t = job
+        out = root / "binaries" / P.folder(p, fmi_version) / f"{model}{p.suffix}"
+        try:
+            P.compile_library(p, t, files, includes, out)
+        except RuntimeError as e:
+            raise BuildError(str(e)) from None
+
+    with ThreadPoolExecutor(max_workers=max(1, os.cpu_count() or 1)) as pool:
+        list(pool.map(one, plan))
 
 
 def build_native(name: str, out_dir, fmi_version: int = 2, iface: I.Interface | None = None,
-                 variant=None) -> Path:
+                 variant=None, platforms=None) -> Path:
     """Build one native FMU and return its path ``out_dir/<name>.fmu`` (`iface`: its interface, if read).
+
+    `platforms`: the platforms (fmus.native.platforms) to compile, each of which must have its toolchain
+    here; default: every platform of the FMI version whose toolchain is here (see `buildable`).
 
     With `variant` (a `fmus.build.Variant`, as for the pythonfmu build) the model is built under the
     variant's name, with its start values as the declared and compiled-in defaults:
@@ -204,6 +297,7 @@ def build_native(name: str, out_dir, fmi_version: int = 2, iface: I.Interface | 
     if iface.base != name or (variant is not None and iface.name != variant.name):
         raise BuildError(f"the interface given for {name} describes {iface.name} (model {iface.base})")
     model, name = iface.name, iface.base
+    plan, _ = buildable(fmi_version, platforms)
     target = out_dir / f"{model}.fmu"
     generation_tool = f"hers-fmu native build (fmus/native), FMI {fmi_version}.0"
     with tempfile.TemporaryDirectory(prefix=f"hers_native_{model}_") as tmp:
@@ -223,10 +317,11 @@ def build_native(name: str, out_dir, fmi_version: int = 2, iface: I.Interface | 
             md = I.fmi3_model_description(iface, guid, generation_tool)
         (root / "modelDescription.xml").write_bytes(md)
         (sources / "buildDescription.xml").write_bytes(build_description(model, fmi_version))
-        _compile(sources, root / "binaries" / PLATFORM_DIR[fmi_version] / f"{model}.so", fmi_version)
+        (sources / "CMakeLists.txt").write_text(cmake_lists(model, fmi_version), encoding="utf-8")
+        _compile_all(sources, root, model, fmi_version, plan)
         doc = root / "documentation"
         (doc / "licenses").mkdir(parents=True)
-        (doc / "index.html").write_text(_documentation(iface, fmi_version, guid), encoding="utf-8")
+        (doc / "index.html").write_text(_documentation(iface, fmi_version, guid, plan), encoding="utf-8")
         for fname, text in licenses(fmi_version).items():
             (doc / "licenses" / fname).write_text(text, encoding="utf-8")
         tmp_fmu = Path(tmp) / f"{model}.fmu"
@@ -237,13 +332,11 @@ def build_native(name: str, out_dir, fmi_version: int = 2, iface: I.Interface | 
     return target
 
 
-def build_all_native(out_dir, fmi_version: int = 2, names=None) -> list[Path]:
-    """Build the named native FMUs (default: all) and return their paths, compiling side by side."""
-    from concurrent.futures import ThreadPoolExecutor
+def build_all_native(out_dir, fmi_version: int = 2, names=None, platforms=None) -> list[Path]:
+    """Build the named native FMUs (default: all) for `platforms` (default: every one buildable here)."""
     names = list(names or MODELS)
     for n in names:
         if n not in MODELS:
             raise BuildError(f"unknown FMU {n!r}; choose from {', '.join(MODELS)}")
     ifaces = {n: I.describe(n) for n in names}  # imports: one at a time
-    with ThreadPoolExecutor(max_workers=max(1, min(len(names), os.cpu_count() or 1))) as pool:
-        return list(pool.map(lambda n: build_native(n, out_dir, fmi_version, ifaces[n]), names))
+    return [build_native(n, out_dir, fmi_version, ifaces[n], platforms=platforms) for n in names]

@@ -473,6 +473,44 @@ def test_fmi3_misuse_found_by_the_c_host(native3_fmu_dir):
                            "(hasEventMode is false)")
 
 
+@pytest.mark.parametrize("logging_on", [True, False])
+def test_fmi3_required_intermediate_variables_are_accepted_and_never_called(native3_fmu_dir, logging_on):
+    """A host that names requiredIntermediateVariables (fmusim's --record-intermediate-values does, whatever the
+    FMU declares) gets an instance: providesIntermediateUpdate is false, so the callback is never called, and at
+    most one OK-level line says so (none with logging off).  The run's numbers are those of a plain instance."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi3 import FMU3Slave
+    path = native3_fmu_dir / "Road.fmu"
+    md = read_model_description(str(path))
+    assert md.coSimulation.providesIntermediateUpdate is False
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    traces, calls = [], []
+    for required in ([vr["q"], vr["qdot"]], None):
+        msgs = []
+        s = FMU3Slave(guid=md.guid, unzipDirectory=extract(str(path)), modelIdentifier=md.coSimulation.modelIdentifier,
+                      instanceName="inst")
+        s.instantiate(loggingOn=logging_on, requiredIntermediateVariables=required,
+                      logMessage=lambda env, status, cat, msg: msgs.append((status, msg.decode())),
+                      intermediateUpdate=lambda *args: calls.append(args))
+        try:
+            s.enterInitializationMode(startTime=0.0)
+            s.exitInitializationMode()
+            trace = []
+            for k in range(200):
+                s.doStep(k * 1e-3, 1e-3)
+                trace += s.getFloat64([vr["q"], vr["qdot"]])
+            traces.append(trace)
+        finally:
+            s.terminate()
+            s.freeInstance()
+        if required:
+            expected = [(0, "fmi3InstantiateCoSimulation: 2 requiredIntermediateVariables ignored: "
+                            "providesIntermediateUpdate is false, so intermediateUpdate is never called")]
+            assert msgs == (expected if logging_on else [])
+    assert calls == []
+    assert bits(traces[0]) == bits(traces[1]) and max(map(abs, traces[0])) > 0.0
+
+
 # ------------------------------------------------------------------------------------------------ derivatives
 def test_directional_derivative_is_the_damper_slope(native_fmu_dir, native3_fmu_dir):
     """dF/dvd (FMI 2.0 and 3.0) is the slope of the HESA force at the held current, the dF_dvd output, and

@@ -276,10 +276,10 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
                     "(hasEventMode is false)");
         return NULL;
     }
-    if (nRequiredIntermediateVariables > 0) {
+    if (nRequiredIntermediateVariables > 0 && requiredIntermediateVariables == NULL) {
         no_instance(instanceEnvironment, logMessage,
-                    "fmi3InstantiateCoSimulation: intermediate update is not supported "
-                    "(providesIntermediateUpdate is false)");
+                    "fmi3InstantiateCoSimulation: requiredIntermediateVariables is NULL but "
+                    "nRequiredIntermediateVariables > 0");
         return NULL;
     }
     f = (Fmu3 *)calloc(1, sizeof *f);
@@ -298,6 +298,12 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
         no_instance(instanceEnvironment, logMessage, "fmi3InstantiateCoSimulation: out of memory");
         return NULL;
     }
+    /* Hosts such as fmusim ask for intermediate variables whatever the FMU declares.  With
+     * providesIntermediateUpdate = false the callback is simply never called (as other exporters do). */
+    if (nRequiredIntermediateVariables > 0)
+        flog(f, HS_OK, "fmi3InstantiateCoSimulation: %lu requiredIntermediateVariables ignored: "
+                       "providesIntermediateUpdate is false, so intermediateUpdate is never called",
+             (unsigned long)nRequiredIntermediateVariables);
     return f;
 }
 
