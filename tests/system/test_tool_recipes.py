@@ -112,28 +112,40 @@ def _doc_block(lang, containing):
 
 
 def test_cmake_recipe_rebuilds_the_native_fmus(native_fmu_dir, native3_fmu_dir, tmp_path):
-    """The CMakeLists.txt and the two cmake commands of docs/fmi-tools.md, as printed there, on the unzipped
-    native HersController: FMI 2.0 gives the shipped numbers bit for bit (the FMU with its binary replaced);
-    FMI 3.0 gives a library that exports the FMI 3.0 functions."""
+    """The shipped sources/CMakeLists.txt with the two cmake commands of docs/fmi-tools.md, as printed there, on
+    the unzipped native HersController: FMI 2.0 gives the shipped numbers bit for bit (the FMU with its binary
+    replaced); FMI 3.0 gives a library that exports the FMI 3.0 functions, natively and for aarch64 with the
+    cross gcc as CMAKE_C_COMPILER (what an embedded toolchain does)."""
     import os
 
     from fmpy import extract
     from tests.fmus.test_native_fmus import _run_sequence, _sequence
     from tests.support.native import Model
-    cmake_lists = _doc_block("cmake", "add_library")
     commands = _doc_block("bash", "cmake -S").strip().splitlines()
     headers = os.path.join(os.path.dirname(__import__("fmpy").__file__), "c-code")
-    for version, folder in ((2, native_fmu_dir), (3, native3_fmu_dir)):
-        src = Path(extract(str(folder / "HersController.fmu"), unzipdir=str(tmp_path / f"fmu{version}")))
-        (src / "CMakeLists.txt").write_text(cmake_lists)
-        build = tmp_path / f"build{version}"
+    cross = shutil.which("aarch64-linux-gnu-gcc")
+    if cross is None and os.environ.get("CI"):
+        pytest.fail("aarch64-linux-gnu-gcc (Debian gcc-aarch64-linux-gnu) is missing")
+    runs = [(2, native_fmu_dir, None), (3, native3_fmu_dir, None)] + ([(3, native3_fmu_dir, cross)] if cross else [])
+    for version, folder, compiler in runs:
+        tag = f"{version}{'-cross' if compiler else ''}"
+        src = Path(extract(str(folder / "HersController.fmu"), unzipdir=str(tmp_path / f"fmu{tag}")))
+        assert (src / "sources" / "CMakeLists.txt").is_file()
+        build = tmp_path / f"build{tag}"
         for line in commands:
-            cmd = line.split("#")[0].replace("HersController -B build", f"{src} -B {build}")
-            cmd = cmd.replace("<fmi headers>", headers).replace("-DFMI_VERSION=2", f"-DFMI_VERSION={version}")
-            cmd = cmd.replace("--build build", f"--build {build}")
-            proc = subprocess.run(cmd.split(), capture_output=True, text=True, timeout=300)
+            cmd = line.split("#")[0].replace("HersController/sources -B build", f"{src / 'sources'} -B {build}")
+            cmd = cmd.replace("<fmi headers>", headers).replace("--build build", f"--build {build}").split()
+            if compiler and cmd[1] == "-S":
+                cmd += [f"-DCMAKE_C_COMPILER={compiler}", "-DCMAKE_SYSTEM_NAME=Linux", "-DCMAKE_SYSTEM_PROCESSOR=aarch64"]
+            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
             assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
         lib = build / "HersController.so"
+        if compiler:
+            header = subprocess.run(["readelf", "-h", str(lib)], capture_output=True, text=True).stdout
+            assert "AArch64" in header, header
+            symbols = subprocess.run(["readelf", "--dyn-syms", "-W", str(lib)], capture_output=True, text=True).stdout
+            assert " fmi3DoStep" in symbols and "fmi2DoStep" not in symbols
+            continue
         symbols = subprocess.run(["nm", "-D", "--defined-only", str(lib)], capture_output=True, text=True).stdout
         assert f"fmi{version}DoStep" in symbols and f"fmi{5 - version}DoStep" not in symbols
         if version == 2:
