@@ -38,7 +38,7 @@ def containers(native_fmu_dir, native3_fmu_dir, tmp_path_factory):
     for version, src in ((2, native_fmu_dir), (3, native3_fmu_dir)):
         d = tmp_path_factory.mktemp(f"native_system_fmi{version}")
 
-        def copy_built(out_dir, fmi_version, names, src=src, version=version):
+        def copy_built(out_dir, fmi_version, names, platforms=None, src=src, version=version):
             assert fmi_version == version and Path(out_dir) == d
             return [Path(shutil.copy2(src / f"{n}.fmu", Path(out_dir) / f"{n}.fmu")) for n in names]
 
