@@ -42,7 +42,8 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from fmus.guard.guard import GUARD_SOURCE, INNER_SUFFIX, find_fmi2_headers, generate_header  # noqa: E402
+from fmus.guard.guard import (GUARD_SOURCE, INNER_SUFFIX, building_python, find_fmi2_headers,  # noqa: E402
+                              generate_header)
 from fuzz.model_table import write_table  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -170,7 +171,9 @@ class GuardTarget:
         lib.mkdir(parents=True, exist_ok=True)
         inner = lib / f"{ident}{INNER_SUFFIX}.so"
         with tempfile.TemporaryDirectory(prefix="fuzz_guard_") as tmp:
-            (Path(tmp) / "guard_tables.h").write_text(generate_header(md), encoding="ascii")
+            # over pythonfmu the guard is the shipped one (it records this Python); the stub needs no Python
+            python = building_python() if self.inner == "pythonfmu" else None
+            (Path(tmp) / "guard_tables.h").write_text(generate_header(md, python), encoding="ascii")
             includes = [Path(tmp), find_fmi2_headers()]
             defines = ['GUARD_TABLES_HEADER="guard_tables.h"']
             if self.inner == "stub":

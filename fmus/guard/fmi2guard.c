@@ -105,9 +105,10 @@
  * ---------------------------------------------------------------------------------------------------
  */
 #ifndef GUARD_STATIC_INNER
-#define _GNU_SOURCE /* dladdr */
+#define _GNU_SOURCE /* dladdr, RTLD_DEFAULT, realpath */
 #include <dlfcn.h>
 #include <pthread.h>
+#include <sys/stat.h>
 #endif
 #include <math.h>
 #include <stdarg.h>
@@ -219,9 +220,11 @@ static InnerApi g_api = {
 #define GUARD_SYNC_NOTE "the model steps synchronously"
 #endif
 
-static int load_inner(char *err, size_t errlen) {
+static int load_inner(char *err, size_t errlen, char *warn, size_t warnlen) {
     (void)err;
     (void)errlen;
+    (void)warn;
+    (void)warnlen;
     return 1;
 }
 #else
@@ -234,8 +237,172 @@ static InnerApi g_api;
 
 static void guard_anchor(void) {}
 
-/* Returns 1 on success; on failure writes a message to err. */
-static int load_inner(char *err, size_t errlen) {
+#ifdef GUARD_LIBPYTHON_SONAME
+/* pythonfmu's library does not link libpython: it takes Py* from the process (a Python host has them).
+ * In a host without Python the guard loads the libpython of the interpreter that built the FMU first,
+ * RTLD_GLOBAL so that the inner library binds to it.  The generated header records that interpreter:
+ * GUARD_PYTHON_VERSION, GUARD_PYTHON_EXECUTABLE, GUARD_PYTHON_SHARED (Py_ENABLE_SHARED),
+ * GUARD_LIBPYTHON_PATH (LIBDIR/INSTSONAME, "" for a static build) and GUARD_LIBPYTHON_SONAME. */
+#define GUARD_LIBPYTHON_ENV "HERS_FMU_LIBPYTHON"
+
+static void append(char *buf, size_t len, const char *fmt, ...) {
+    size_t used = strlen(buf);
+    va_list ap;
+    if (used + 1 >= len) return;
+    va_start(ap, fmt);
+    vsnprintf(buf + used, len - used, fmt, ap);
+    va_end(ap);
+}
+
+/* dlopen RTLD_GLOBAL; on failure the dlerror goes to why */
+static void *open_python(const char *what, char *why, size_t whylen) {
+    void *h = dlopen(what, RTLD_NOW | RTLD_GLOBAL);
+    if (h == NULL) {
+        const char *e = dlerror();
+        snprintf(why, whylen, "%s", e ? e : "unknown dlopen error");
+    }
+    return h;
+}
+
+static int is_file(const char *path) {
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/* The prefix whose lib/pythonX.Y holds the standard library of the libpython at lib_path: searched
+ * upwards from the library's directory (as CPython searches from its executable's), so that a
+ * non-Python host finds the stdlib that belongs to this libpython.  0 if none is found. */
+static int find_python_home(const char *lib_path, const char *xy, char *home, size_t homelen) {
+    static const char *const landmarks[] = {"lib/python%s/os.py", "lib64/python%s/os.py"};
+    char dir[4096], probe[4300], rel[64];
+    char *slash;
+    size_t i;
+    if (realpath(lib_path, dir) == NULL) return 0;
+    while ((slash = strrchr(dir, '/')) != NULL) {
+        *slash = '\0'; /* dir = its parent; "" is the root */
+        for (i = 0; i < sizeof landmarks / sizeof landmarks[0]; i++) {
+            snprintf(rel, sizeof rel, landmarks[i], xy);
+            snprintf(probe, sizeof probe, "%s/%s", dir, rel);
+            if (is_file(probe)) {
+                snprintf(home, homelen, "%s", dir[0] ? dir : "/");
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
+/* pythonfmu 0.7 starts the interpreter with a bare Py_Initialize, so CPython takes its standard library
+ * from the first `python3` on the host's PATH (or, with none, from the working directory upwards), not
+ * from the libpython it runs in.  Measured with pyenv's 3.11.7 and PATH=/usr/bin:/bin: Debian's
+ * /usr/lib/python3.11, and "No module named 'math'".  So while the interpreter is not running yet, the
+ * guard sets its home to the prefix of the libpython in the process (unless the user set PYTHONHOME). */
+static void set_python_home(void *is_initialized_sym, char *warn, size_t warnlen) {
+    static wchar_t whome[4096]; /* static storage, as the C API asks */
+    int (*is_initialized)(void);
+    const char *(*get_version)(void);
+    void (*set_home)(const wchar_t *);
+    void *s;
+    Dl_info info;
+    char xy[16], home[4096];
+    const char *v, *dot;
+    size_t n;
+    memset(&info, 0, sizeof info);
+    memcpy(&is_initialized, &is_initialized_sym, sizeof is_initialized);
+    if (is_initialized()) return; /* a Python host: its interpreter is running */
+    s = dlsym(RTLD_DEFAULT, "Py_GetVersion");
+    if (s == NULL) return;
+    memcpy(&get_version, &s, sizeof get_version);
+    s = dlsym(RTLD_DEFAULT, "Py_SetPythonHome");
+    if (s == NULL) return;
+    memcpy(&set_home, &s, sizeof set_home);
+    v = get_version(); /* "3.11.7 (main, ...": safe before Py_Initialize */
+    dot = v ? strchr(v, '.') : NULL;
+    if (dot == NULL) return;
+    n = (size_t)(dot - v) + 1 + strspn(dot + 1, "0123456789");
+    if (n >= sizeof xy) return;
+    snprintf(xy, sizeof xy, "%.*s", (int)n, v);
+    if (strncmp(GUARD_PYTHON_VERSION, xy, n) != 0 ||
+        (GUARD_PYTHON_VERSION[n] != '\0' && GUARD_PYTHON_VERSION[n] != '.')) /* another X.Y */
+        append(warn, warnlen, "%sthe libpython in the process is Python %.*s, this FMU was built by Python "
+               GUARD_PYTHON_VERSION, warn[0] ? "; " : "", (int)strcspn(v, " "), v);
+    {
+        const char *ph = getenv("PYTHONHOME");
+        if (ph != NULL && ph[0] != '\0') return; /* the user's choice */
+    }
+    if (!dladdr(is_initialized_sym, &info) || info.dli_fname == NULL ||
+        !find_python_home(info.dli_fname, xy, home, sizeof home)) {
+        append(warn, warnlen, "%sno standard library (lib/python%s/os.py) found above %s, so the interpreter "
+               "looks for it from the first python3 on PATH", warn[0] ? "; " : "", xy,
+               info.dli_fname ? info.dli_fname : "the libpython in the process");
+        return;
+    }
+    if (mbstowcs(whome, home, sizeof whome / sizeof whome[0]) >= sizeof whome / sizeof whome[0]) {
+        append(warn, warnlen, "%scannot pass %s to Py_SetPythonHome (not in the host's locale)",
+               warn[0] ? "; " : "", home);
+        return;
+    }
+    set_home(whome);
+}
+
+/* Python's C API in the process: there already (a Python host, LD_PRELOAD, an earlier FMU) or loaded
+ * here; the interpreter itself is started by pythonfmu.  Returns 1 on success; on failure writes ONE
+ * message naming everything tried to err.  Called under g_lock. */
+static int load_python(char *err, size_t errlen, char *warn, size_t warnlen) {
+    void *sym = dlsym(RTLD_DEFAULT, "Py_IsInitialized");
+    if (sym == NULL) {
+        const char *env = getenv(GUARD_LIBPYTHON_ENV);
+        const char *loaded = NULL;
+        char tried[3072] = "", why[1024], env_why[1024] = "";
+        void *h = NULL;
+        if (env != NULL && env[0] != '\0') {
+            h = open_python(env, env_why, sizeof env_why);
+            if (h) loaded = env;
+            else append(tried, sizeof tried, "%s=%s (%s)", GUARD_LIBPYTHON_ENV, env, env_why);
+        } else {
+            append(tried, sizeof tried, "%s (not set)", GUARD_LIBPYTHON_ENV);
+        }
+        if (h == NULL && GUARD_PYTHON_SHARED) {
+            h = open_python(GUARD_LIBPYTHON_PATH, why, sizeof why);
+            if (h) loaded = GUARD_LIBPYTHON_PATH;
+            else append(tried, sizeof tried, "; %s, recorded at build time (%s)", GUARD_LIBPYTHON_PATH, why);
+        } else if (h == NULL) {
+            append(tried, sizeof tried, "; no path recorded at build time: the Python that built this FMU "
+                   "is not a shared build (Py_ENABLE_SHARED=0)");
+        }
+        if (h == NULL) {
+            h = open_python(GUARD_LIBPYTHON_SONAME, why, sizeof why);
+            if (h) loaded = GUARD_LIBPYTHON_SONAME;
+            else append(tried, sizeof tried, "; %s on the dynamic loader's search path (%s)",
+                        GUARD_LIBPYTHON_SONAME, why);
+        }
+        if (h == NULL) {
+            snprintf(err, errlen, "cannot load libpython, which " GUARD_INNER_WHAT " needs in a host "
+                     "without Python. Tried: %s. This FMU was built by Python " GUARD_PYTHON_VERSION " ("
+                     GUARD_PYTHON_EXECUTABLE "): the host machine needs the shared library of that Python "
+                     "version (" GUARD_LIBPYTHON_SONAME "); set " GUARD_LIBPYTHON_ENV " to its path, or "
+                     "preload it with LD_PRELOAD", tried);
+            return 0;
+        }
+        if (env_why[0] != '\0') /* the override did not load: say so, or a typo goes unnoticed */
+            snprintf(warn, warnlen, "%s=%s does not load (%s); loaded %s instead", GUARD_LIBPYTHON_ENV, env,
+                     env_why, loaded);
+        sym = dlsym(h, "Py_IsInitialized");
+        if (sym == NULL) {
+            snprintf(err, errlen, "%s is not a libpython (it has no Py_IsInitialized); " GUARD_INNER_WHAT
+                     " needs the shared library of Python " GUARD_PYTHON_VERSION " (" GUARD_LIBPYTHON_SONAME
+                     ")", loaded);
+            return 0; /* the handle stays open: never dlclose, see top of file */
+        }
+    }
+    set_python_home(sym, warn, warnlen);
+    return 1;
+}
+#endif
+
+/* Returns 1 on success; on failure writes a message to err.  warn gets what the host should know even
+ * though the load succeeded. */
+static int load_inner(char *err, size_t errlen, char *warn, size_t warnlen) {
     int ok = 1;
     pthread_mutex_lock(&g_lock);
     if (g_handle == NULL) {
@@ -246,6 +413,15 @@ static int load_inner(char *err, size_t errlen) {
         void *h;
         InnerApi api;
         memset(&api, 0, sizeof api);
+#ifdef GUARD_LIBPYTHON_SONAME
+        if (!load_python(err, errlen, warn, warnlen)) {
+            ok = 0;
+            goto done;
+        }
+#else
+        (void)warn;
+        (void)warnlen;
+#endif
         if (!dladdr((void *)(size_t)&guard_anchor, &info) || info.dli_fname == NULL) {
             snprintf(err, errlen, "dladdr failed to locate the guard library");
             ok = 0;
@@ -428,7 +604,7 @@ static void emit(const Guard *g, int status, const char *category, const char *t
         /* The text goes out as the format with every '%' doubled and no variadic arguments:
          * a formatting host prints the text, and a host that cannot format varargs (ctypes,
          * so no process-global proxy such as fmpy's addLoggerProxy is needed) reads it as is. */
-        char esc[4096];
+        char esc[8192];
         size_t i = 0;
         const char *p;
         for (p = text; *p != '\0' && i + 2 < sizeof esc; p++) {
@@ -442,7 +618,7 @@ static void emit(const Guard *g, int status, const char *category, const char *t
 
 /* The guard's own messages (printf-style, formatted here). */
 static void glog(const Guard *g, int status, const char *fmt, ...) {
-    char buf[2048];
+    char buf[5120]; /* fmi2Instantiate's libpython error names every path tried */
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(buf, sizeof buf, fmt, ap);
@@ -732,7 +908,7 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
                                           const fmi2CallbackFunctions *functions, fmi2Boolean visible,
                                           fmi2Boolean loggingOn) {
     Guard tmp, *g;
-    char err[4600];
+    char err[4600], warn[1200];
     if (functions == NULL) return NULL;
     memset(&tmp, 0, sizeof tmp);
     tmp.host = *functions;
@@ -770,10 +946,12 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
              fmuGUID ? fmuGUID : "NULL");
         return NULL;
     }
-    if (!load_inner(err, sizeof err)) {
+    warn[0] = '\0';
+    if (!load_inner(err, sizeof err, warn, sizeof warn)) {
         glog(&tmp, fmi2Error, "fmi2Instantiate: %s", err);
         return NULL;
     }
+    if (warn[0] != '\0') glog(&tmp, fmi2Warning, "fmi2Instantiate: %s", warn);
     g = (Guard *)calloc(1, sizeof *g);
     if (g == NULL) {
         glog(&tmp, fmi2Error, "fmi2Instantiate: out of memory");

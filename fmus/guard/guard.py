@@ -19,17 +19,49 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import platform
 import shutil
 import subprocess
+import sys
+import sysconfig
 import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
+from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["guard_fmu", "generate_header", "find_fmi2_headers", "GUARD_SOURCE"]
+__all__ = ["guard_fmu", "generate_header", "find_fmi2_headers", "building_python", "BuildingPython",
+           "GUARD_SOURCE", "LIBPYTHON_ENV"]
 
 GUARD_SOURCE = Path(__file__).with_name("fmi2guard.c")
 INNER_SUFFIX = "_pythonfmu"
+#: the host's override of the libpython the guard loads (fmi2guard.c, load_python)
+LIBPYTHON_ENV = "HERS_FMU_LIBPYTHON"
+
+
+@dataclass(frozen=True)
+class BuildingPython:
+    """The interpreter that builds the FMU, as the guard records it (its libpython is what pythonfmu's binary
+    needs in a host without Python)."""
+
+    version: str  # e.g. "3.11.7"
+    executable: str
+    shared: bool  # sysconfig Py_ENABLE_SHARED
+    libpython: str  # absolute LIBDIR/INSTSONAME of a shared build; "" for a static one
+    soname: str  # what the dynamic loader is asked for last, e.g. "libpython3.11.so.1.0"
+
+
+def building_python() -> BuildingPython:
+    """This interpreter's BuildingPython (sysconfig LIBDIR, INSTSONAME, Py_ENABLE_SHARED)."""
+    shared = bool(sysconfig.get_config_var("Py_ENABLE_SHARED"))
+    instsoname = sysconfig.get_config_var("INSTSONAME") or ""  # libpython3.11.a in a static build
+    libdir = sysconfig.get_config_var("LIBDIR") or ""
+    xy = f"{sys.version_info.major}.{sys.version_info.minor}"
+    conventional = f"libpython{xy}{sysconfig.get_config_var('ABIFLAGS') or ''}.so.1.0"
+    return BuildingPython(version=platform.python_version(), executable=sys.executable or "", shared=shared,
+                          libpython=os.path.join(libdir, instsoname) if shared and libdir and instsoname else "",
+                          soname=instsoname if shared and ".so" in instsoname else conventional)
+
 
 _CAUSALITY = {
     "parameter": "C_PARAMETER",
@@ -78,8 +110,16 @@ def _flag(element: ET.Element, name: str) -> int:
     return 1 if element.get(name, "false").strip().lower() in ("true", "1") else 0
 
 
-def generate_header(model_description: bytes | str) -> str:
-    """C header with the tables ``fmi2guard.c`` needs, from the text of modelDescription.xml."""
+def generate_header(model_description: bytes | str, python: BuildingPython | None = None) -> str:
+    """C header with the tables ``fmi2guard.c`` needs, from the text of modelDescription.xml.
+
+    ``python`` (guard_fmu passes `building_python()`) adds the interpreter whose libpython the guard loads
+    into a host without Python.  Without it the guard loads no Python: the native build (its inner is C and
+    its header ships in sources/) and the fuzz stub.
+    """
+    if python is not None and (not python.soname or (python.shared and not os.path.isabs(python.libpython))):
+        raise ValueError(f"python: a shared build needs an absolute libpython path and every build a soname, "
+                         f"but got libpython={python.libpython!r}, soname={python.soname!r}")
     root = ET.fromstring(model_description)
     if not root.get("fmiVersion", "").startswith("2."):
         raise ValueError(f"not an FMI 2.0 model description (fmiVersion={root.get('fmiVersion')!r})")
@@ -132,6 +172,16 @@ def generate_header(model_description: bytes | str) -> str:
         f"#define GUARD_MAX_OUTPUT_DERIVATIVE_ORDER {int(cs.get('maxOutputDerivativeOrder', '0'))}",
         "",
     ]
+    if python is not None:
+        lines += [
+            "/* the Python that built the FMU: its libpython is loaded into a host without Python */",
+            f"#define GUARD_PYTHON_VERSION {_c_string(python.version)}",
+            f"#define GUARD_PYTHON_EXECUTABLE {_c_string(python.executable)}",
+            f"#define GUARD_PYTHON_SHARED {1 if python.shared else 0}",
+            f"#define GUARD_LIBPYTHON_PATH {_c_string(python.libpython if python.shared else '')}",
+            f"#define GUARD_LIBPYTHON_SONAME {_c_string(python.soname)}",
+            "",
+        ]
     for vtype in _TYPES:
         rows = sorted(tables[vtype].items())
         body = [f"    {{{vr}u, {_CAUSALITY[c]}, {_VARIABILITY[v]}, {_INITIAL.get(i, 'I_NONE')}, "
@@ -185,10 +235,12 @@ def _compile(header: str, out: Path, fmu_path: Path) -> None:
                                f"{proc.stderr}")
 
 
-def guard_fmu(fmu_path: Path) -> None:
+def guard_fmu(fmu_path: Path, python: BuildingPython | None = None) -> None:
     """Install the native guard into the linux64 binary of a pythonfmu FMU, rewriting the zip in place.
 
-    binaries/win64 (and every other entry, modelDescription.xml included) is left untouched.
+    The guard records ``python`` (default: this interpreter, `building_python()`) and loads its libpython
+    into a host without Python.  binaries/win64 (and every other entry, modelDescription.xml included) is
+    left untouched.
     Raises RuntimeError (naming the FMU, with gcc's stderr) if the guard does not compile, and
     ValueError if the FMU is not an FMI 2.0 co-simulation FMU with a linux64 binary.
     """
@@ -198,7 +250,7 @@ def guard_fmu(fmu_path: Path) -> None:
         contents = {i.filename: zin.read(i) for i in infos}
     if "modelDescription.xml" not in contents:
         raise ValueError(f"{fmu_path}: no modelDescription.xml")
-    header = generate_header(contents["modelDescription.xml"])
+    header = generate_header(contents["modelDescription.xml"], python or building_python())
     identifier = ET.fromstring(contents["modelDescription.xml"]).find("CoSimulation").get(
         "modelIdentifier")
     so_name = f"binaries/linux64/{identifier}.so"

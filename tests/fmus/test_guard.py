@@ -178,7 +178,7 @@ def test_header_generation_error_is_reported(built, tmp_path, monkeypatch):
 
     bad = tmp_path / "bad.fmu"
     shutil.copy2(built.plain_fmu, bad)
-    monkeypatch.setattr(guard_mod, "generate_header", lambda md: "#error deliberately broken\n")
+    monkeypatch.setattr(guard_mod, "generate_header", lambda md, python=None: "#error deliberately broken\n")
     with pytest.raises(RuntimeError, match=r"(?s)bad\.fmu.*deliberately broken"):
         guard_fmu(bad)
     with zipfile.ZipFile(bad) as z, zipfile.ZipFile(built.plain_fmu) as zp:  # left untouched
