@@ -29,10 +29,9 @@ import numpy as np
 import pytest
 
 from tests.support import masters as M
-from tests.support.native import MODELS, Model, Raw, bits, read_everything
+from tests.support.native import MODELS, Model, Raw, bits, compile_host, host_plan, read_everything
 
 ROOT = Path(__file__).resolve().parents[2]
-HOST_SOURCE = ROOT / "tests" / "support" / "native_host.c"
 if shutil.which("gcc") is None:
     pytest.skip("the native FMUs are built with gcc", allow_module_level=True)
 
@@ -522,40 +521,7 @@ BUMP = {"Road": {"profile": 1}, "HersController": {"controller": 1}}
 
 @pytest.fixture(scope="module")
 def host(tmp_path_factory):
-    from fmus.guard.guard import find_fmi2_headers
-    d = tmp_path_factory.mktemp("host")
-    exe = d / "native_host"
-    proc = subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{find_fmi2_headers()}",
-                           str(HOST_SOURCE), "-o", str(exe), "-ldl"],
-                          capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    return exe
-
-
-def _plan(ssp_dir: Path, values, signals, h, n):
-    """The plan file of native_host: the FMUs of an unpacked SSP, its connections, values and records."""
-    from cosim.ssp import read_ssp
-    system = read_ssp(ssp_dir / "HersSystem.ssp")
-    lines, models = [], {}
-    for name in system.order():
-        fmu = system.components[name]
-        m = models[name] = Model(fmu)
-        unz = ssp_dir / "unpacked" / name
-        with zipfile.ZipFile(fmu) as z:
-            z.extractall(unz)
-        lines.append(f"fmu {name} {unz / 'binaries' / 'linux64' / (m.ident + '.so')} {m.guid}")
-    for comp, vals in values.items():
-        for var, x in vals.items():
-            v = models[comp].by_name[var]
-            lines.append(f"{'real' if v['type'] == 'Real' else 'int'} {comp} {v['vr']} {x!r}")
-    for c in system.connections:
-        lines.append(f"link {c.end} {models[c.end].by_name[c.end_connector]['vr']} {c.start} "
-                     f"{models[c.start].by_name[c.start_connector]['vr']}")
-    for s in signals:
-        comp, var = s.split(".")
-        lines.append(f"record {comp} {models[comp].by_name[var]['vr']}")
-    lines.append(f"run 0.0 {h!r} {n}")
-    return "\n".join(lines) + "\n"
+    return compile_host(tmp_path_factory.mktemp("host"))
 
 
 def test_c_host_runs_the_bump_like_cosim_runs_the_pythonfmu_build(fmu_dir, native_fmu_dir, host, tmp_path):
@@ -565,7 +531,7 @@ def test_c_host_runs_the_bump_like_cosim_runs_the_pythonfmu_build(fmu_dir, nativ
     work.mkdir()
     shutil.copy2(native_fmu_dir / "HersSystem.ssp", work / "HersSystem.ssp")
     signals = ["QuarterCar.z2ddot", "QuarterCar.z2", "HersController.F", "Road.q"]
-    (tmp_path / "plan.txt").write_text(_plan(work, BUMP, signals, h, n))
+    (tmp_path / "plan.txt").write_text(host_plan(work, BUMP, signals, h, n))
     proc = subprocess.run([str(host), str(tmp_path / "plan.txt")], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
     rows = np.loadtxt(proc.stdout.splitlines())

@@ -12,6 +12,7 @@ import ctypes
 import itertools
 import math
 import struct
+import subprocess
 import xml.etree.ElementTree as ET
 import zipfile
 from ctypes import byref, c_double, c_int, c_size_t, c_uint, c_void_p
@@ -146,3 +147,47 @@ def read_everything(host: Raw):
 
 def finite(x):
     return isinstance(x, float) and math.isfinite(x)
+
+
+# ------------------------------------------------------------------------------------------------ the C host
+HOST_SOURCE = Path(__file__).with_name("native_host.c")
+
+
+def compile_host(dest_dir: Path) -> Path:
+    """tests/support/native_host.c, a host with no Python in it, compiled into dest_dir."""
+    from fmus.guard.guard import find_fmi2_headers
+    exe = Path(dest_dir) / "native_host"
+    proc = subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{find_fmi2_headers()}",
+                           str(HOST_SOURCE), "-o", str(exe), "-ldl"], capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"gcc failed on {HOST_SOURCE}:\n{proc.stderr}")
+    return exe
+
+
+def host_plan(ssp_dir: Path, values, signals, h, n, resources=False) -> str:
+    """The plan file of native_host: the FMUs of ssp_dir/HersSystem.ssp (unpacked into ssp_dir/unpacked), its
+    connections, values and records.  ``resources=True`` passes each FMU's resources folder as
+    fmuResourceLocation (pythonfmu reads its slave from there; a C model reads none)."""
+    from cosim.ssp import read_ssp
+    system = read_ssp(Path(ssp_dir) / "HersSystem.ssp")
+    lines, models = [], {}
+    for name in system.order():
+        fmu = system.components[name]
+        m = models[name] = Model(fmu)
+        unz = Path(ssp_dir) / "unpacked" / name
+        with zipfile.ZipFile(fmu) as z:
+            z.extractall(unz)
+        uri = f" {(unz / 'resources').as_uri()}" if resources else ""
+        lines.append(f"fmu {name} {unz / 'binaries' / 'linux64' / (m.ident + '.so')} {m.guid}{uri}")
+    for comp, vals in values.items():
+        for var, x in vals.items():
+            v = models[comp].by_name[var]
+            lines.append(f"{'real' if v['type'] == 'Real' else 'int'} {comp} {v['vr']} {x!r}")
+    for c in system.connections:
+        lines.append(f"link {c.end} {models[c.end].by_name[c.end_connector]['vr']} {c.start} "
+                     f"{models[c.start].by_name[c.start_connector]['vr']}")
+    for s in signals:
+        comp, var = s.split(".")
+        lines.append(f"record {comp} {models[comp].by_name[var]['vr']}")
+    lines.append(f"run 0.0 {h!r} {n}")
+    return "\n".join(lines) + "\n"

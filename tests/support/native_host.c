@@ -9,7 +9,8 @@
  *     native_host PLAN    -> prints one line per communication point: t and the recorded values (%.17g)
  *
  * PLAN, one directive per line (names are FMU names, vr value references):
- *     fmu NAME LIBRARY GUID            a component (binaries/linux64/<id>.so of the unpacked FMU)
+ *     fmu NAME LIBRARY GUID [URI]      a component (binaries/linux64/<id>.so of the unpacked FMU); URI is the
+ *                                      fmuResourceLocation (default file:///nonexistent: a C model reads none)
  *     real NAME VR VALUE | int NAME VR VALUE     a value set before initialization
  *     link TO VR_IN FROM VR_OUT        a connection (Real)
  *     record NAME VR                   a Real output to print
@@ -119,16 +120,19 @@ int main(int argc, char **argv) {
     long n = 0;
     int timed = 0;
     struct timespec w0, w1;
-    char guids[MAX_FMUS][128];
+    char guids[MAX_FMUS][128], uris[MAX_FMUS][1024];
     FILE *plan;
     if (argc != 2) die("usage", "native_host PLAN");
     plan = fopen(argv[1], "r");
     if (plan == NULL) die("cannot open plan", argv[1]);
     while (fgets(line, sizeof line, plan)) {
-        if (sscanf(line, "fmu %63s %1023s %127s", a, b, c) == 3) {
+        int nf = sscanf(line, "fmu %63s %1023s %127s %1023s", a, b, c, d);
+        if (nf >= 3) {
             Fmu *f = &fmus[n_fmus];
+            if (n_fmus == MAX_FMUS) die("too many FMUs in plan", a);
             strcpy(f->name, a);
             strcpy(guids[n_fmus], c);
+            strcpy(uris[n_fmus], nf == 4 ? d : "file:///nonexistent");
             f->lib = dlopen(b, RTLD_NOW | RTLD_LOCAL);
             if (f->lib == NULL) die("dlopen failed", dlerror());
             f->instantiate = (fmi2InstantiateTYPE *)sym(f, "fmi2Instantiate");
@@ -175,7 +179,7 @@ int main(int argc, char **argv) {
         if (!fmus[i].n_links) order[n_order++] = i;
     for (i = 0; i < n_fmus; i++) {
         Fmu *f = &fmus[i];
-        f->c = f->instantiate(f->name, fmi2CoSimulation, guids[i], "file:///nonexistent", &cb, fmi2False, fmi2False);
+        f->c = f->instantiate(f->name, fmi2CoSimulation, guids[i], uris[i], &cb, fmi2False, fmi2False);
         if (f->c == NULL) die("fmi2Instantiate failed", f->name);
         check(f->setup(f->c, fmi2False, 0.0, t0, fmi2True, t0 + (double)n * h), f, "fmi2SetupExperiment");
         for (k = 0; k < n_values; k++) {
