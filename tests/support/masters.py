@@ -75,8 +75,8 @@ SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 OSP_NS = "http://opensimulationplatform.com/SSP/OSPAnnotations"
 NS = 1_000_000_000  # libcosim time unit: ns
 
-#: libpython of this interpreter. Preload it (LD_PRELOAD) into a non-Python host (the ``ecos`` CLI,
-#: ``proxyfmu``), or pythonfmu's binary fails with ``undefined symbol: _Py_NoneStruct``.
+#: libpython of this interpreter. The guard of the pythonfmu FMUs loads it into a non-Python host (the ``ecos``
+#: CLI, ``proxyfmu``); preloading it (LD_PRELOAD) is the alternative, and what an unguarded FMU needs.
 LIBPYTHON = os.path.join(sysconfig.get_config_var("LIBDIR") or "", sysconfig.get_config_var("INSTSONAME") or "")
 
 __all__ = ["Trace", "MasterError", "LIBPYTHON", "run_cosim", "run_ecos", "run_libcosim", "run_simulate_ssp",
@@ -836,19 +836,22 @@ class CliRun:
 
 
 def run_ecos_cli(system, step, stop_time, workdir, bindir, preload=True, pin=True, timeout=120, log_level="warn",
-                 extra=()):
+                 extra=(), env_drop=()):
     """Run the ``ecos`` CLI (copied by `ecos_binaries` into `bindir`) on `system` (unpacked SSP
     folder or .ssp), in `workdir`, with a private TMPDIR that is removed afterwards.
 
-    ``preload=True`` puts `LIBPYTHON` in LD_PRELOAD. Without it the pythonfmu FMUs cannot resolve
-    ``_Py_NoneStruct`` and the CLI segfaults. ``pin=True`` pins the child to CPU 0, like
+    ``preload=True`` puts `LIBPYTHON` in LD_PRELOAD; without it the guard of the pythonfmu FMUs loads
+    the libpython recorded at build time (an unguarded pythonfmu FMU cannot resolve ``_Py_NoneStruct``
+    and the CLI segfaults). ``env_drop`` names variables removed from the child's environment.
+    ``pin=True`` pins the child to CPU 0, like
     ``taskset -c 0``. The child runs in its own session and is killed (with its children) on timeout.
     The CSV is ``workdir/<system name>.csv``. Ecos writes it with ``%f``, i.e. 6 decimals.
     """
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix="hers_ecoscli_"))
-    env = dict(os.environ, TMPDIR=str(tmp))
+    env = {k: v for k, v in os.environ.items() if k not in env_drop}
+    env["TMPDIR"] = str(tmp)
     if preload:
         env["LD_PRELOAD"] = " ".join(p for p in (LIBPYTHON, os.environ.get("LD_PRELOAD", "")) if p)
     else:

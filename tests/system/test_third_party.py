@@ -13,7 +13,8 @@ are the float time stamps (Ecos and simulate_ssp sum h; libcosim converts from i
 <= 6e-13 of the peak.
 
 Ecos runs in this process pinned to CPU 0 (masters.pinned restores the affinity). The ecos CLI and
-proxyfmu are non-Python hosts and need libpython in LD_PRELOAD; they run as child processes.
+proxyfmu are non-Python hosts and run as child processes: the guard loads libpython into them, and the
+runs with libpython in LD_PRELOAD are the alternative.
 Every test that starts a master runs in a `Sandbox` (private cwd and TMPDIR, and child processes
 killed and folders removed in ``finally``). The last test checks that nothing was left behind.
 """
@@ -169,7 +170,7 @@ def test_simulate_ssp_zero_start_changes_the_first_step(sandbox, ssp, signals, r
 
 
 # ------------------------------------------------------------------------------------------------
-# non-Python hosts: the ecos CLI and proxyfmu need libpython preloaded
+# non-Python hosts: the ecos CLI and proxyfmu, with libpython preloaded and without
 # ------------------------------------------------------------------------------------------------
 
 def test_ecos_cli_with_libpython_preload(sandbox, ssp, signals, reference):
@@ -200,21 +201,44 @@ def test_libcosim_applies_ssd_parameter_binding(sandbox, ssp, signals, reference
     assert_same(tr, reference(SCENARIOS["random"]))
 
 
-def test_ecos_cli_without_preload_runs_on_zeros(sandbox, ssp):
-    """The trap this preload avoids. Without libpython the guard's dlopen of pythonfmu's binary fails
-    (``undefined symbol: _Py_NoneStruct``). Then fmi2Instantiate returns fmi2Error, shown only at
-    ``-l debug``, and Ecos carries on: rc 0 and a CSV of zeros. (An unguarded pythonfmu FMU segfaults
-    instead.) The sandbox removes whatever the failed run leaves."""
+def test_ecos_cli_without_preload(sandbox, ssp, signals, reference):
+    """The same run with LD_PRELOAD removed: the guard loads the libpython recorded when the FMUs were built
+    (the native FMUs need none). rc 0 and the CSV matches cosim to its 6 decimals."""
+    binaries = M.ecos_binaries(sandbox.work / "bin")
+    system = M.with_parameter_set(ssp, sandbox.work / "HersSystem", SCENARIOS["random"], name="scenario")
+    run = M.run_ecos_cli(system, H, T, sandbox.work / "run", binaries["ecos"].parent, preload=False, pin=True,
+                         extra=("--parameterSet", "scenario"), env_drop=("HERS_FMU_LIBPYTHON", "PYTHONHOME"))
+    assert run.returncode == 0, run.stderr[-2000:]
+    assert run.csv is not None
+    tr = M.read_ecos_csv(run.csv, H)
+    assert list(tr["step"]) == list(range(N))
+    diffs = M.compare(tr, reference(SCENARIOS["random"]), signals)
+    too_far = {s: d for s, (d, sc) in diffs.items() if not d <= 1e-6}  # %f: +-5e-7
+    assert not too_far, too_far
+    assert diffs["HersController.F"][1] > 1000.0  # it really ran (not a CSV of zeros)
+
+
+def test_ecos_cli_runs_on_zeros_when_no_libpython_loads(sandbox, ssp):
+    """The trap the guard's message names. FMUs whose recorded libpython and soname exist nowhere, with no
+    override and no preload: fmi2Instantiate fails with the guard's one message (shown only at
+    ``-l debug``), and Ecos carries on: rc 0 and a CSV of zeros. The sandbox removes whatever the failed
+    run leaves."""
+    from fmus.guard.guard import BuildingPython, building_python, guard_fmu
     if "native" in ssp.parent.name:
-        pytest.skip("pythonfmu build only: the native FMUs need no libpython (test_native_fmus runs them so)")
+        pytest.skip("pythonfmu build only: the native FMUs need no libpython")
     binaries = M.ecos_binaries(sandbox.work / "bin")
     system = M.unpack_ssp(ssp, sandbox.work / "HersSystem")
+    gone = BuildingPython(building_python().version, "/opt/hers-test-gone/bin/python3", True,
+                          "/opt/hers-test-gone/lib/libpython-gone.so.1.0", "libpython-hers-test-gone.so.1.0")
+    for fmu in sorted((system / "resources").glob("*.fmu")):
+        guard_fmu(fmu, gone)
     run = M.run_ecos_cli(system, H, 0.05, sandbox.work / "run", binaries["ecos"].parent, preload=False,
-                         log_level="debug")
-    assert "_Py_NoneStruct" in run.stdout + run.stderr
-    if run.returncode == 0 and run.csv is not None:
-        tr = M.read_ecos_csv(run.csv, H)
-        assert np.all(tr["Road.q"] == 0.0) and np.all(tr["QuarterCar.z2"] == 0.0)
+                         log_level="debug", env_drop=("HERS_FMU_LIBPYTHON",))
+    out = run.stdout + run.stderr
+    assert "cannot load libpython" in out and "libpython-hers-test-gone.so.1.0 on the dynamic loader" in out
+    assert run.returncode == 0 and run.csv is not None, out[-2000:]
+    tr = M.read_ecos_csv(run.csv, H)
+    assert np.all(tr["Road.q"] == 0.0) and np.all(tr["QuarterCar.z2"] == 0.0)
 
 
 PROXY_SCRIPT = textwrap.dedent("""
@@ -233,6 +257,17 @@ def test_proxyfmu_with_libpython_preload(sandbox, ssp, signals, reference):
     Python with LD_PRELOAD=libpython (inherited by proxyfmu) and its cwd next to ``./proxyfmu``. Same
     numbers as cosim to 1e-9. No proxyfmu process stays, and the ``logs/`` folder proxyfmu writes
     into its cwd is removed by the sandbox."""
+    _proxyfmu_run(sandbox, ssp, signals, reference, dict(os.environ, LD_PRELOAD=M.LIBPYTHON))
+
+
+def test_proxyfmu_without_preload(sandbox, ssp, signals, reference):
+    """The same with LD_PRELOAD removed: in the proxyfmu process, which has no Python, the guard loads the
+    libpython recorded at build time. Same numbers as cosim to 1e-9."""
+    _proxyfmu_run(sandbox, ssp, signals, reference,
+                  {k: v for k, v in os.environ.items() if k not in ("LD_PRELOAD", "HERS_FMU_LIBPYTHON")})
+
+
+def _proxyfmu_run(sandbox, ssp, signals, reference, env):
     import psutil
 
     binaries = M.ecos_binaries(sandbox.work / "bin")
@@ -240,7 +275,6 @@ def test_proxyfmu_with_libpython_preload(sandbox, ssp, signals, reference):
     out = sandbox.work / "proxy.npz"
     script = PROXY_SCRIPT.format(root=str(Path(__file__).resolve().parents[2]), system=str(system), h=H, t=T,
                                  values=SCENARIOS["random"], signals=signals, out=str(out))
-    env = dict(os.environ, LD_PRELOAD=M.LIBPYTHON)
     proc = subprocess.run([sys.executable, "-c", script], cwd=binaries["proxyfmu"].parent, env=env,
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr[-3000:]
