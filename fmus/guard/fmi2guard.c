@@ -7,6 +7,13 @@
  * causality, variability, initial, names, capability flags, GUID) come from the generated header
  * GUARD_TABLES_HEADER (default "guard_tables.h"), written from modelDescription.xml.
  *
+ * The inner library takes Python's C API from the process.  If the process has none (a host without
+ * Python), the guard first dlopens (RTLD_NOW | RTLD_GLOBAL) a libpython: $HERS_FMU_LIBPYTHON, else the
+ * path of the building interpreter recorded in the header, else its soname on the loader's path; if
+ * none loads, fmi2Instantiate fails with one message naming each and its dlerror.  Before pythonfmu
+ * starts the interpreter, its home is set to that libpython's prefix (load_python, set_python_home).
+ * A header without that record (the fuzz stub) loads no Python.
+ *
  * What the guard adds on top of pythonfmu:
  *  - an FMI 2.0 CS state machine (table below); calls not allowed in the current state, unknown value
  *    references, wrong-type value references, non-settable variables, NULL arrays, non-finite Reals,

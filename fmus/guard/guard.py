@@ -8,7 +8,13 @@
   ``modelDescription.xml`` (value references, causality, variability, initial, names, capability
   flags, GUID) into a new ``binaries/linux64/<id>.so`` that checks the FMI 2.0 state machine and the
   arguments of every call, maps logged errors to return codes and forwards to the renamed library
-  (see the comment at the top of ``fmi2guard.c`` for the exact rules).
+  (see the comment at the top of ``fmi2guard.c`` for the exact rules);
+* the header also records the building interpreter (`building_python`: version, executable,
+  Py_ENABLE_SHARED, sysconfig ``LIBDIR``/``INSTSONAME``).  pythonfmu's binary does not link libpython, so in
+  a host without Python the guard loads that libpython first (RTLD_GLOBAL), trying ``$HERS_FMU_LIBPYTHON``,
+  the recorded path, then the soname on the loader's path, and sets the interpreter's home to that
+  libpython's prefix; where nothing loads fmi2Instantiate fails with one message naming every candidate.
+  A process that already has Python's C API (fmpy, LD_PRELOAD) gets nothing loaded.
 
 Only linux64 is handled: ``binaries/win64`` (and any other platform directory) is left untouched, so
 on Windows the FMU still runs unguarded.  ``modelDescription.xml`` and every other entry are copied

@@ -16,7 +16,9 @@
  *     record NAME VR                   a Real output to print
  *     run T0 H N
  *     time                             also print the wall time per communication step to stderr
- * C99, POSIX dlopen and clock_gettime; compiled by tests/test_native_fmus.py and benchmarks/bench_native.py.
+ * C99, POSIX dlopen and clock_gettime; compiled by tests/support/native.py (compile_host) and
+ * benchmarks/bench_native.py.  It runs pythonfmu FMUs too (URI = their resources folder): their guard
+ * loads libpython, the host links none.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <dlfcn.h>
