@@ -331,8 +331,8 @@ static void set_python_home(void *is_initialized_sym, char *warn, size_t warnlen
     snprintf(xy, sizeof xy, "%.*s", (int)n, v);
     if (strncmp(GUARD_PYTHON_VERSION, xy, n) != 0 ||
         (GUARD_PYTHON_VERSION[n] != '\0' && GUARD_PYTHON_VERSION[n] != '.')) /* another X.Y */
-        append(warn, warnlen, "%sthe libpython in the process is Python %.*s, this FMU was built by Python "
-               GUARD_PYTHON_VERSION, warn[0] ? "; " : "", (int)strcspn(v, " "), v);
+        append(warn, warnlen, "%sthe libpython in the process is Python %.*s, this FMU was built by Python %s",
+               warn[0] ? "; " : "", (int)strcspn(v, " "), v, GUARD_PYTHON_VERSION);
     {
         const char *ph = getenv("PYTHONHOME");
         if (ph != NULL && ph[0] != '\0') return; /* the user's choice */
@@ -354,7 +354,9 @@ static void set_python_home(void *is_initialized_sym, char *warn, size_t warnlen
 
 /* Python's C API in the process: there already (a Python host, LD_PRELOAD, an earlier FMU) or loaded
  * here; the interpreter itself is started by pythonfmu.  Returns 1 on success; on failure writes ONE
- * message naming everything tried to err.  Called under g_lock. */
+ * message naming everything tried to err.  Called under g_lock, which is per FMU library: two FMUs
+ * instantiated at the same time from two threads can both get here (dlopen is thread-safe;
+ * pythonfmu's own interpreter start is not safe against that either). */
 static int load_python(char *err, size_t errlen, char *warn, size_t warnlen) {
     void *sym = dlsym(RTLD_DEFAULT, "Py_IsInitialized");
     if (sym == NULL) {
@@ -384,11 +386,12 @@ static int load_python(char *err, size_t errlen, char *warn, size_t warnlen) {
                         GUARD_LIBPYTHON_SONAME, why);
         }
         if (h == NULL) {
-            snprintf(err, errlen, "cannot load libpython, which " GUARD_INNER_WHAT " needs in a host "
-                     "without Python. Tried: %s. This FMU was built by Python " GUARD_PYTHON_VERSION " ("
-                     GUARD_PYTHON_EXECUTABLE "): the host machine needs the shared library of that Python "
-                     "version (" GUARD_LIBPYTHON_SONAME "); set " GUARD_LIBPYTHON_ENV " to its path, or "
-                     "preload it with LD_PRELOAD", tried);
+            /* the recorded strings go in as arguments: a path may hold a '%' */
+            snprintf(err, errlen, "cannot load libpython, which %s needs in a host without Python. Tried: %s. "
+                     "This FMU was built by Python %s (%s): the host machine needs the shared library of that "
+                     "Python version (%s); set %s to its path, or preload it with LD_PRELOAD", GUARD_INNER_WHAT,
+                     tried, GUARD_PYTHON_VERSION, GUARD_PYTHON_EXECUTABLE, GUARD_LIBPYTHON_SONAME,
+                     GUARD_LIBPYTHON_ENV);
             return 0;
         }
         if (env_why[0] != '\0') /* the override did not load: say so, or a typo goes unnoticed */
@@ -396,9 +399,9 @@ static int load_python(char *err, size_t errlen, char *warn, size_t warnlen) {
                      env_why, loaded);
         sym = dlsym(h, "Py_IsInitialized");
         if (sym == NULL) {
-            snprintf(err, errlen, "%s is not a libpython (it has no Py_IsInitialized); " GUARD_INNER_WHAT
-                     " needs the shared library of Python " GUARD_PYTHON_VERSION " (" GUARD_LIBPYTHON_SONAME
-                     ")", loaded);
+            snprintf(err, errlen, "%s is not a libpython (it has no Py_IsInitialized); %s needs the shared "
+                     "library of Python %s (%s)", loaded, GUARD_INNER_WHAT, GUARD_PYTHON_VERSION,
+                     GUARD_LIBPYTHON_SONAME);
             return 0; /* the handle stays open: never dlclose, see top of file */
         }
     }

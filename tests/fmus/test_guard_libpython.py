@@ -84,7 +84,7 @@ def _road(fmu_dir, tmp_path, python=None, n=20):
 
 def _bogus(tmp_path, **kw):
     """A building Python whose libpython is nowhere: recorded path and soname do not exist."""
-    args = dict(version=PY.version, executable="/opt/hers-test-gone/bin/python3", shared=True,
+    args = dict(version=PY.version, executable="/opt/hers-test-gone-%s/bin/python3", shared=True,
                 libpython=str(tmp_path / "gone" / "libpython-recorded.so.1.0"), soname=GONE)
     args.update(kw)
     return BuildingPython(**args)
@@ -158,7 +158,8 @@ def test_nothing_loads_one_error_names_everything_tried(fmu_dir, host, tmp_path,
     positions = [text.find(t) for t in tried]
     assert -1 not in positions and positions == sorted(positions), text  # each, in search order
     assert text.count("cannot open shared object file") == (3 if override else 2)
-    assert f"built by Python {PY.version} (/opt/hers-test-gone/bin/python3)" in text
+    # a '%' in a recorded path is text, not a format (the guard doubles it for the host's logger)
+    assert f"built by Python {PY.version} (/opt/hers-test-gone-%%s/bin/python3)" in text
     assert f"the host machine needs the shared library of that Python version ({GONE})" in text
     assert f"set {LIBPYTHON_ENV} to its path" in text
 
