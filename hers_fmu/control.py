@@ -324,8 +324,9 @@ def npc(m, c, hesa):
     F* = -k_s fd (Eq. 28-29).  On the HESA, inverting Eq. 20 for it gives the
     current of Eq. 33-36; that is 0 where F_d alone already exceeds |k_s fd|
     (the "F_max" / "F_min" cases of Eq. 28-31, which are F_d at I = 0).
+    fd vd >= 0 is judged by signs: the product of tiny numbers underflows to 0.
     """
-    if m.fd * m.vd >= 0.0:
+    if not _agree(-m.fd, m.vd):  # fd vd >= 0
         return Demand(FORCE, 0.0)
     return Demand(FORCE, -c.k_s * m.fd)
 

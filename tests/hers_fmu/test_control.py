@@ -234,6 +234,7 @@ def test_pdd_switching(fd, vd, current):
 
 
 @given(fd=st.floats(-0.2, 0.2), vd=st.floats(-2.0, 2.0), i_max=st.floats(0.0, 10.0))
+@example(fd=0.1, vd=-5e-324, i_max=1.0)  # fd vd underflows to -0.0: NPC once read it as fd vd >= 0
 def test_pdd_is_npc(fd, vd, i_max):
     """Gong et al.'s NPC (Eq. 26-36) is Morselli & Zanasi's PDD restated in power form."""
     c = ControllerParams(I_max=i_max)

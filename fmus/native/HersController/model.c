@@ -295,7 +295,7 @@ static Demand law_passive(const Measurement *m, const Ctrl *c, const Hesa *h) {
 
 static Demand law_npc(const Measurement *m, const Ctrl *c, const Hesa *h) {
     (void)h;
-    if (m->fd * m->vd >= 0.0) return demand_of(D_FORCE, 0.0);
+    if (!agree(-m->fd, m->vd)) return demand_of(D_FORCE, 0.0); /* fd vd >= 0, by signs (no underflow) */
     return demand_of(D_FORCE, -c->k_s * m->fd);
 }
 
