@@ -39,7 +39,16 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The FMI 3.0 headers declare the two preemption callbacks as `void f()`: clang (15 on) warns under -pedantic
+ * (-Wstrict-prototypes), and the headers are the importer's, so the warning is silenced for them only. */
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstrict-prototypes"
+#endif
 #include "fmi3Functions.h"
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 #include "hers_slave.h"
 
 enum { S_INST = 1 << 0, S_INIT = 1 << 1, S_STEP = 1 << 2, S_TERM = 1 << 3, S_ERROR = 1 << 4, S_FATAL = 1 << 5 };
