@@ -11,18 +11,23 @@
 * The counters count: they see the allocations of instantiate, and a probe library, loaded like an FMU, reaches
   every wrapper.  So a 0 is a measurement, not a wrapper nobody calls.
 * Every symbol a binary imports is on an allowed list that says what it is for (readelf --dyn-syms).
+* benchmarks/bench_realtime.py runs on 1,000 steps and prints its table (its figures are not checked).
 """
 from __future__ import annotations
 
+import os
 import platform
+import re
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
 from tests.support import realtime as R
 
+ROOT = Path(__file__).resolve().parents[2]
 MODELS = ("HersController", "QuarterCar", "Road")
 STEPS = 20_000
 if shutil.which("gcc") is None:
@@ -146,3 +151,14 @@ def test_every_import_is_allowed_and_counted(host, fmus, tmp_path, version):
         assert imports <= set(ALLOWED_IMPORTS), f"{name}: not allowed: {sorted(imports - set(ALLOWED_IMPORTS))}"
         assert imports - START_FILES <= interposed, f"{name}: not counted: {sorted(imports - START_FILES - interposed)}"
         assert {"malloc", "cos"} <= imports  # the parse sees what the sources certainly call
+
+
+def test_benchmark_runs_and_prints_its_table(native_fmu_dir, native3_fmu_dir):
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_realtime.py"), "--steps", "1000",
+                           "--fmi2-dir", str(native_fmu_dir), "--fmi3-dir", str(native3_fmu_dir)],
+                          capture_output=True, text=True, timeout=300, env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    rows = re.findall(r"^([23])\.0\s+(\w+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+([\d.]+)\s+(\d+)\s*$", proc.stdout, re.M)
+    assert {(v, n) for v, n, *_ in rows} == {(v, n) for v in "23" for n in MODELS}, proc.stdout
+    for _, name, p50, p99, _, mx, _, _ in rows:
+        assert 0 < int(p50) <= int(p99) <= int(mx), (name, proc.stdout)
