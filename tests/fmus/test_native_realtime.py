@@ -99,7 +99,7 @@ def test_nothing_after_initialization_but_libm(host, fmus, tmp_path, version, na
         step = {f: n for f, n in res.counts["step"].items() if n}
         assert set(step) <= STEP_MAY_CALL, f"{label}: the step path called {step}"
         assert res.callback_alloc["step"] == 0 and res.messages["step"] == 0, (label, res.kept)
-        assert res.callback_alloc["init"] == 0  # the FMUs allocate with libc, never with allocateMemory
+        assert res.callback_alloc["init"] == 0  # they allocate with libc's malloc, as docs/performance.md says
         # the same counters saw instantiate allocate: they are live for this binary
         assert res.counts["init"]["malloc"] + res.counts["init"]["calloc"] >= 2, label
         assert res.counts["end"]["free"] >= 2, label

@@ -9,7 +9,8 @@ The cross compilers compile with -fsyntax-only, zig with -c (its -fsyntax-only r
 A translation unit whose file and local includes are the same bytes in several FMUs (pyfmt.c ...) is compiled
 once per compiler.  Each compiler first gets a canary with an unused variable, which must fail: a compiler
 whose diagnostics do not reach the test fails the test.  A missing compiler is skipped here, and fails under CI
-(CI=true) or HERS_REQUIRE_CROSS=1.
+(CI=true) or HERS_REQUIRE_CROSS=1.  On a fresh machine zig's first compile for a target fills its cache
+(~/.cache/zig; minutes for the Windows targets); after that each zig case takes a few seconds.
 """
 from __future__ import annotations
 
