@@ -263,8 +263,9 @@ def hesa_current(d, m, c, hesa=_hesa.DEFAULT_HESA):
     * SATURATED F*: the damping c* = F*/vd saturated to the HESA's
       [c_min, c_max] = [F_d(vd), F(vd, I_max)] / vd at the present vd, in
       Morselli & Zanasi's power form (``F* vd <= c_min vd^2``: I = 0,
-      ``F* vd >= c_max vd^2``: I_max), else the inverse of Eq. 20.  Equal to
-      FORCE in exact arithmetic.
+      ``F* vd >= c_max vd^2``: I_max; evaluated as ``F*/vd <= c_min`` and
+      ``F*/vd >= c_max``, which cannot underflow), else the inverse of Eq. 20.
+      Equal to FORCE in exact arithmetic.
     * SWITCH: I_max when on, 0 when off.  CURRENT: the current itself.
     """
     kind, value = d
@@ -300,10 +301,11 @@ def _saturate(force, m, c, hesa):
         return 0.0
     c_min = _hesa.uncontrolled_force(vd, hesa) / vd
     c_max = _hesa.damper_force(vd, c.I_max, hesa) / vd
-    p = -(force * vd)  # the spring's power k_s fd vd when force = -k_s fd
-    if p + c_min * vd * vd >= 0.0:
+    # the power test F* vd <= c_min vd^2 divided by vd^2 > 0: the products of tiny numbers underflow
+    c_star = force / vd
+    if c_star <= c_min:
         return 0.0
-    if p + c_max * vd * vd <= 0.0:
+    if c_star >= c_max:
         return c.I_max
     return _hesa.current_for_force(force, vd, c.I_max, hesa)
 

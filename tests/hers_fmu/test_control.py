@@ -44,17 +44,22 @@ def test_passive_is_constant(i0):
     assert command_current("passive", Measurement(0.01, 0.2, 0.1, -0.1), c) == i0
 
 
+def _opposite(a, b):
+    """a b < 0, by signs (the product of tiny numbers underflows to 0)."""
+    return (a > 0.0 > b) or (a < 0.0 < b)
+
+
 @given(fd=st.floats(-0.2, 0.2), vd=st.floats(-2, 2))
 def test_npc_zero_when_power_cannot_be_reduced(fd, vd):
     """Eq. 32: fd vd >= 0 gives I = 0."""
-    if fd * vd >= 0:
+    if not _opposite(fd, vd):
         assert command_current("npc", Measurement(fd, vd, 0.0, 0.0), C) == 0.0
 
 
 @given(fd=st.floats(-0.2, 0.2), vd=st.floats(-2, 2))
 def test_npc_zeroes_net_power_where_it_can(fd, vd):
     """Eq. 28-36: F = -k_s fd unless clipped by I = 0 (F_d alone too big) or by I_max."""
-    if fd * vd >= 0:
+    if not _opposite(fd, vd):
         return
     i = command_current("npc", Measurement(fd, vd, 0.0, 0.0), C)
     f = damper_force(vd, i)
@@ -235,6 +240,7 @@ def test_pdd_switching(fd, vd, current):
 
 @given(fd=st.floats(-0.2, 0.2), vd=st.floats(-2.0, 2.0), i_max=st.floats(0.0, 10.0))
 @example(fd=0.1, vd=-5e-324, i_max=1.0)  # fd vd underflows to -0.0: NPC once read it as fd vd >= 0
+@example(fd=7.604271015911687e-248, vd=-8.352626119500765e-302, i_max=1.0)  # PDD's F* vd and c vd^2 underflowed
 def test_pdd_is_npc(fd, vd, i_max):
     """Gong et al.'s NPC (Eq. 26-36) is Morselli & Zanasi's PDD restated in power form."""
     c = ControllerParams(I_max=i_max)

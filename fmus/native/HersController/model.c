@@ -262,13 +262,13 @@ static double realise(double force, const Measurement *m, const Ctrl *c, const H
 
 /* _saturate: the current for a desired force by saturating its damping coefficient (SATURATED) */
 static double saturate(double force, const Measurement *m, const Ctrl *c, const Hesa *h) {
-    double vd = m->vd, c_min, c_max, p;
+    double vd = m->vd, c_min, c_max, c_star;
     if (vd == 0.0) return 0.0;
     c_min = uncontrolled_force(vd, h) / vd;
     c_max = damper_force(vd, c->I_max, h) / vd;
-    p = -(force * vd); /* the spring's power k_s fd vd when force = -k_s fd */
-    if (p + c_min * vd * vd >= 0.0) return 0.0;
-    if (p + c_max * vd * vd <= 0.0) return c->I_max;
+    c_star = force / vd; /* the power test F* vd <= c_min vd^2 over vd^2: no underflow */
+    if (c_star <= c_min) return 0.0;
+    if (c_star >= c_max) return c->I_max;
     return current_for_force(force, vd, c->I_max, h);
 }
 
