@@ -79,6 +79,13 @@ class Platform:
     def os(self) -> str:
         return self.name.split("-", 1)[1]
 
+    @property
+    def minimum(self) -> str | None:
+        """The oldest glibc (Linux) or macOS release the binary is built for: the version in zig_target (None on
+        Windows, whose DLLs import only KERNEL32 and the C runtime)."""
+        m = re.search(r"\.(\d+(?:\.\d+)*)$", self.zig_target)
+        return m.group(1) if m else None
+
 
 _SSE2 = ("-msse2", "-mfpmath=sse")  # FLT_EVAL_METHOD 0 on 32-bit x86 (strict_fp.h refuses x87)
 _ELF = ("-fPIC", "-Wl,-z,defs")  # every symbol resolved at link time: libc and libm only
