@@ -1,4 +1,4 @@
-"""Cost of the native FMUs with no Python anywhere: tests/support/native_host.c runs the three native FMUs of
+"""Cost of the native FMUs with no Python anywhere: tests/support/platform_host.c (built with gcc) runs the three native FMUs of
 HersSystem.ssp (all 45 connections, cosim's Gauss-Seidel scheme) on the random road with NPC.
 
     python benchmarks/bench_native.py [--seconds 20] [--repeat 5]
@@ -31,9 +31,9 @@ def main(argv=None):
         tmp = Path(tmp)
         subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--native", "--out", str(tmp / "fmus")],
                        check=True, capture_output=True)
-        exe = tmp / "native_host"
-        subprocess.run(["gcc", "-std=c99", "-O2", f"-I{find_fmi2_headers()}", str(ROOT / "tests" / "support" / "native_host.c"),
-                        "-o", str(exe), "-ldl"], check=True)
+        exe = tmp / "platform_host"
+        subprocess.run(["gcc", "-std=c99", "-O2", f"-I{find_fmi2_headers()}",
+                        str(ROOT / "tests" / "support" / "platform_host.c"), "-o", str(exe), "-ldl"], check=True)
         work = tmp / "ssp"
         work.mkdir()
         (work / "HersSystem.ssp").write_bytes((tmp / "fmus" / "HersSystem.ssp").read_bytes())

@@ -9,7 +9,7 @@ directional derivatives, and no Python on the host.
 * 0 problems in fmpy.validation and in `fmutool -check`, FMI 2.0 and 3.0; needsExecutionTool="false";
   sources/ (with buildDescription.xml) rebuild the binary with `fmpy compile`, and the rebuilt FMU gives the
   same numbers; the binary needs only libc and libm.
-* A C host (tests/support/native_host.c) dlopens the three native FMUs, wires them like HersSystem.ssp and runs 1 s of
+* A C host (tests/support/platform_host.c, here built with gcc) dlopens the three native FMUs, wires them like HersSystem.ssp and runs 1 s of
   the bump with cosim's Gauss-Seidel scheme: its z2'' agrees with cosim's run of the pythonfmu build to 1e-9.
   The ecos CLI runs the native SSP with no LD_PRELOAD.
 """
@@ -32,7 +32,7 @@ from tests.support import masters as M
 from tests.support.native import MODELS, Model, Raw, bits, read_everything
 
 ROOT = Path(__file__).resolve().parents[2]
-HOST_SOURCE = ROOT / "tests" / "support" / "native_host.c"
+HOST_SOURCE = ROOT / "tests" / "support" / "platform_host.c"
 if shutil.which("gcc") is None:
     pytest.skip("the native FMUs are built with gcc", allow_module_level=True)
 
@@ -562,7 +562,7 @@ BUMP = {"Road": {"profile": 1}, "HersController": {"controller": 1}}
 def host(tmp_path_factory):
     from fmus.guard.guard import find_fmi2_headers
     d = tmp_path_factory.mktemp("host")
-    exe = d / "native_host"
+    exe = d / "platform_host"
     proc = subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{find_fmi2_headers()}",
                            str(HOST_SOURCE), "-o", str(exe), "-ldl"],
                           capture_output=True, text=True)
@@ -571,7 +571,8 @@ def host(tmp_path_factory):
 
 
 def _plan(ssp_dir: Path, values, signals, h, n):
-    """The plan file of native_host: the FMUs of an unpacked SSP, its connections, values and records."""
+    """The plan of platform_host (x86-64 Linux, FMI 2.0): the FMUs of an unpacked SSP, its connections, values
+    and records (tests/support/platform_host.py writes the plans of every platform and of FMI 3.0)."""
     from cosim.ssp import read_ssp
     system = read_ssp(ssp_dir / "HersSystem.ssp")
     lines, models = [], {}
