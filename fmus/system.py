@@ -35,6 +35,11 @@ How the container steps (read from the runtime's sources, container.c, and measu
 Other FMUs replace a component with one argument, ``fmus={"QuarterCar": path}``, or come from another
 SSP (``ssp=``: the native one); the container is built from whatever the SSP connects.  The container of
 the native FMUs carries no Python part: its runtime and the embedded binaries use libc, libm and libdl only.
+
+Platforms: the container has a binary where fmu-manipulation-toolbox ships a runtime and every embedded FMU has a
+library for it.  The toolbox 2.0 ships linux64, win64 and one arm64 macOS runtime; so the native FMI 2.0 container
+carries linux64 and win64 (darwin64 is dropped: the native darwin64 libraries are x86-64, the runtime arm64,
+`_drop_unloadable_runtimes`), the FMI 3.0 one x86_64-linux, x86_64-windows and aarch64-darwin.
 """
 import logging
 import shutil
@@ -43,7 +48,7 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-__all__ = ["build_system", "fmi_version_of", "SYSTEM_OUTPUTS", "SYSTEM_PARAMETERS", "STEP", "SystemBuildError"]
+__all__ = ["build_system", "fmi_version_of", "machines", "SYSTEM_OUTPUTS", "SYSTEM_PARAMETERS", "STEP", "SystemBuildError"]
 
 #: Container outputs: (component, variable); exposed as "component.variable".
 SYSTEM_OUTPUTS = [("QuarterCar", "z2ddot"), ("QuarterCar", "fd"), ("QuarterCar", "F_tire"),
@@ -157,10 +162,65 @@ def build_system(ssp, target, fmus=None, outputs=None, parameters=None, step=STE
         built = work / target.name
         embedded = {comp: work / f"{comp}.fmu" for comp in sources}
         _complete_model_description(built, embedded, exposed, Path(ssp).name, fmi_version)
+        _drop_unloadable_runtimes(built)
         _add_licenses(built, [comp for comp in system.order()], embedded)
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.move(str(built), target)
     return target
+
+
+def machines(data):
+    """The CPUs a shared library is built for, read from its header: {"x86_64"}, {"i386"}, {"aarch64"} or, for a
+    universal Mach-O, each of its slices (empty: not an ELF, PE or Mach-O file)."""
+    import struct
+
+    elf = {3: "i386", 62: "x86_64", 183: "aarch64"}
+    pe = {0x14C: "i386", 0x8664: "x86_64", 0xAA64: "aarch64"}
+    macho = {0x01000007: "x86_64", 0x0100000C: "aarch64", 7: "i386"}
+    if data[:4] == b"\x7fELF":
+        return {elf.get(struct.unpack_from("<H", data, 18)[0], "?")}
+    if data[:2] == b"MZ":
+        off = struct.unpack_from("<I", data, 0x3C)[0]
+        return {pe.get(struct.unpack_from("<H", data, off + 4)[0], "?")} if data[off:off + 4] == b"PE\0\0" else set()
+    if data[:4] == b"\xcf\xfa\xed\xfe":
+        return {macho.get(struct.unpack_from("<I", data, 4)[0], "?")}
+    if data[:4] == b"\xca\xfe\xba\xbe":  # universal: big-endian fat header, 20 bytes per slice
+        n = struct.unpack_from(">I", data, 4)[0]
+        return {macho.get(struct.unpack_from(">I", data, 8 + 20 * i)[0], "?") for i in range(n)}
+    return set()
+
+
+def _drop_unloadable_runtimes(fmu):
+    """Remove binaries/<folder>/ of the container when its runtime cannot load what it embeds.
+
+    The runtime of a platform loads each embedded FMU's resources/NN/binaries/<folder>/ library (the same folder
+    name).  fmu-manipulation-toolbox 2.0 ships one macOS runtime, arm64, which it puts in FMI 2.0's darwin64 as
+    well as in FMI 3.0's aarch64-darwin; FMI 2.0's darwin64 libraries of the native build are x86-64 (what
+    darwin64 names), so an FMI 2.0 container with that runtime would load on no Mac.  A folder is kept when every
+    embedded FMU has a library there for the runtime's CPU.
+    """
+    with zipfile.ZipFile(fmu) as z:
+        items = [(i, z.read(i)) for i in z.infolist()]
+    data = {info.filename: blob for info, blob in items}
+    runtimes = {}
+    for name in data:
+        parts = name.split("/")
+        if len(parts) == 3 and parts[0] == "binaries" and parts[2]:
+            runtimes[parts[1]] = machines(data[name])
+    embedded = sorted({n.split("/")[1] for n in data if n.startswith("resources/") and n.count("/") >= 2
+                       and n.split("/")[2] == "binaries"})
+    drop = set()
+    for folder, cpus in runtimes.items():
+        for nn in embedded:
+            libs = [n for n in data if n.startswith(f"resources/{nn}/binaries/{folder}/") and not n.endswith("/")]
+            if not cpus or not libs or not all(cpus <= machines(data[n]) for n in libs):
+                drop.add(folder)
+    if not drop:
+        return
+    with zipfile.ZipFile(fmu, "w", zipfile.ZIP_DEFLATED) as z:
+        for info, blob in items:
+            if not any(info.filename.startswith(f"binaries/{d}/") for d in drop):
+                z.writestr(info, blob)
 
 
 def _typed(var):

@@ -38,7 +38,7 @@ def containers(native_fmu_dir, native3_fmu_dir, tmp_path_factory):
     for version, src in ((2, native_fmu_dir), (3, native3_fmu_dir)):
         d = tmp_path_factory.mktemp(f"native_system_fmi{version}")
 
-        def copy_built(out_dir, fmi_version, names, src=src, version=version):
+        def copy_built(out_dir, fmi_version, names, platforms=None, src=src, version=version):
             assert fmi_version == version and Path(out_dir) == d
             return [Path(shutil.copy2(src / f"{n}.fmu", Path(out_dir) / f"{n}.fmu")) for n in names]
 
@@ -240,3 +240,77 @@ def test_a_container_of_mixed_fmi_versions_is_refused(native_fmu_dir, native3_fm
                      fmus={"QuarterCar": native3_fmu_dir / "QuarterCar.fmu"})
     assert not (tmp_path / "HersSystem.fmu").exists()
 
+
+
+# ------------------------------------------------------------------------------------------------ platforms
+#: binaries/ of the native containers with fmu-manipulation-toolbox 2.0: where it ships a runtime (linux64, win64
+#: and one arm64 macOS runtime) and every embedded FMU has a library of the runtime's CPU (fmus/system.py).
+CONTAINER_PLATFORMS = {2: {"linux64", "win64"}, 3: {"x86_64-linux", "x86_64-windows", "aarch64-darwin"}}
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_native_container_carries_each_runtime_whose_embedded_libraries_it_can_load(containers, version):
+    """The runtime of each binaries/<folder> and each embedded FMU's resources/NN/binaries/<folder> library (which
+    that runtime loads) are for the same CPU; the toolbox's arm64 macOS runtime is left out of FMI 2.0's darwin64,
+    whose native libraries are x86-64, and kept in FMI 3.0's aarch64-darwin."""
+    from fmus.system import machines
+
+    with zipfile.ZipFile(containers[version]) as z:
+        names = z.namelist()
+        runtimes = {n.split("/")[1]: machines(z.read(n)) for n in names
+                    if n.startswith("binaries/") and n.count("/") == 2 and not n.endswith("/")}
+        assert set(runtimes) == CONTAINER_PLATFORMS[version]
+        for folder, cpus in runtimes.items():
+            libs = [n for n in names if re.fullmatch(rf"resources/0\d/binaries/{re.escape(folder)}/\w+\.\w+", n)]
+            assert len(libs) == 3, (folder, libs)
+            assert cpus and all(machines(z.read(n)) == cpus for n in libs), folder
+    toolbox = Path(__import__("fmu_manipulation_toolbox").__file__).parent / "resources"
+    assert machines((toolbox / "darwin64" / "container.dylib").read_bytes()) == {"aarch64"}  # why darwin64 is out
+
+
+def _container_plan(host, unpacked, values, n):
+    lines = [unpacked.fmu_line(host, "HersSystem", resources=True)]
+    for name, x in values.items():
+        v = unpacked.var(name)
+        lines.append(f"{v.type} HersSystem {v.vr} {x!r}")
+    lines += [f"record HersSystem {unpacked.var(s).vr} real" for s in OUTPUTS]
+    return "\n".join(lines + [f"run 0.0 {H!r} {n}"]) + "\n"
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_the_windows_container_runs_under_wine_like_the_linux_one(containers, platform_hosts, tmp_path, version,
+                                                                  record_property):
+    """platform_host.exe loads the container's win64 (x86_64-windows) runtime under wine, which loads the embedded
+    FMUs' win64 DLLs: the random road with LQR gives the linux64 container's numbers within 1e-12 of each output's
+    peak (measured: 2.4e-13, not bit for bit).  The difference is the Windows runtime's: the same embedded DLLs
+    stepped by the host's own Jacobi scheme under wine give the Linux numbers bit for bit."""
+    from tests.support import platform_host as PH
+
+    linux, windows = (PH.host_or_skip(platform_hosts, p) for p in ("x86_64-linux", "x86_64-windows"))
+    unpacked = PH.Unpacked.of(containers[version], tmp_path / "container")
+    values = _container_values("random-lqr")
+    runs = {}
+    for host in (linux, windows):
+        plan = _container_plan(host, unpacked, values, N)
+        [rows] = host.run(plan, tmp_path / f"plan-{host.platform.name}.txt")
+        runs[host.platform.name] = np.array([[float(x) for x in r.split()] for r in rows])
+    a, b = runs["x86_64-linux"], runs["x86_64-windows"]
+    assert a.shape == b.shape == (N + 1, 1 + len(OUTPUTS))
+    assert np.array_equal(a[:, 0], b[:, 0])
+    worst = 0.0
+    for j, s in enumerate(OUTPUTS, 1):
+        peak = float(np.max(np.abs(a[:, j])))
+        assert np.max(np.abs(a[:, j] - b[:, j])) <= 1e-12 * peak, s
+        worst = max(worst, float(np.max(np.abs(a[:, j] - b[:, j]))) / peak)
+    record_property("worst_relative_windows_container", worst)
+    print(f"FMI {version}.0 container, x86_64-windows under wine against x86_64-linux: worst {worst:.2g} of the peak")
+    assert np.max(np.abs(a[:, 1 + OUTPUTS.index("HersController.F")])) > 100.0  # it really moved
+    if version == 2:  # the embedded DLLs alone, stepped by the host (cosim's Jacobi), under wine and natively
+        ssp = containers[2].parent / "HersSystem.ssp"
+        values2 = {"Road": {k[5:]: v for k, v in values.items() if k.startswith("Road.")},
+                   "HersController": {"controller": values["HersController.controller"]}}
+        out = []
+        for host in (linux, windows):
+            plan, _ = PH.system_plan(host, ssp, tmp_path / f"ssp-{host.platform.name}", values2, OUTPUTS, H, N)
+            out.append(host.run(plan + "jacobi\n", tmp_path / f"jacobi-{host.platform.name}.txt")[0])
+        assert out[0] == out[1]
