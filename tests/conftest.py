@@ -43,6 +43,32 @@ def native3_fmu_dir(tmp_path_factory):
     return Path(out)
 
 
+@pytest.fixture(scope="session")
+def wine(tmp_path_factory):
+    """The session's own WINEPREFIX (tests/support/platform_host.py): started at the first Windows run, which takes
+    about 10 s, then reused by every test that runs a Windows program; closed at the end."""
+    from tests.support.platform_host import Wine
+    w = Wine(tmp_path_factory.mktemp("wine") / "prefix")
+    yield w
+    w.close()
+
+
+@pytest.fixture(scope="session")
+def platform_hosts(wine, tmp_path_factory):
+    """{platform: the C host tests/support/platform_host.c built for it, or why it cannot be built or run here}
+    for x86_64-linux, aarch64-linux, x86_64-windows and x86-windows."""
+    from fmus.native import platforms as P
+    from tests.support.platform_host import Host
+    d = tmp_path_factory.mktemp("platform_hosts")
+    out = {}
+    for name in ("x86_64-linux", "aarch64-linux", "x86_64-windows", "x86-windows"):
+        try:
+            out[name] = Host.build(P.by_name(name), d, wine)
+        except LookupError as e:
+            out[name] = f"cannot run the {name} host here: install {e}"
+    return out
+
+
 @pytest.fixture(autouse=True)
 def _fmpy_logger_proxy_repaired():
     """fmpy.simulate_fmu / simulate_ssp leave fmpy's global logger proxy dangling (cosim.master.repair_fmpy_logger)."""

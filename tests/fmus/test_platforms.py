@@ -19,6 +19,7 @@ HERS_REQUIRE_EMULATORS=1 a missing wine, qemu or compiler fails; elsewhere it sk
 from __future__ import annotations
 
 import os
+import re
 import struct
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -47,37 +48,12 @@ def exact(model: str) -> bool:
     return model.startswith(("HersController", "QuarterCar"))
 
 
-def need(reason):
-    if reason:
-        pytest.fail(reason) if PH.required() else pytest.skip(reason)
+need = PH.need
 
 
 # ------------------------------------------------------------------------------------------------ fixtures
-@pytest.fixture(scope="module")
-def wine(tmp_path_factory):
-    """The module's own WINEPREFIX, started at the first Windows run and closed at the end."""
-    w = PH.Wine(tmp_path_factory.mktemp("wine") / "prefix")
-    yield w
-    w.close()
-
-
-@pytest.fixture(scope="module")
-def hosts(wine, tmp_path_factory):
-    """{platform name: Host, or the reason it cannot be built or run here}."""
-    d = tmp_path_factory.mktemp("platform_hosts")
-    out = {}
-    for name in sorted({P.by_name(n).name for names in RUN.values() for n in names}):
-        try:
-            out[name] = PH.Host.build(P.by_name(name), d, wine)
-        except LookupError as e:
-            out[name] = f"cannot run the {name} host here: install {e}"
-    return out
-
-
 def _host(hosts, platform):
-    h = hosts[P.by_name(platform).name]
-    need(h if isinstance(h, str) else None)
-    return h
+    return PH.host_or_skip(hosts, platform)
 
 
 @dataclass
@@ -137,7 +113,7 @@ def sets(native_fmu_dir, native3_fmu_dir, tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def play(sets, hosts, native_fmu_dir, native3_fmu_dir, tmp_path_factory):
+def play(sets, platform_hosts, native_fmu_dir, native3_fmu_dir, tmp_path_factory):
     """(version, platform) -> {set or "HersSystem": (recorded names, rows)}: one host process plays every
     cross-check set of the version and then the bump of its HersSystem.ssp; each platform is run once."""
     from fmus.crosscheck import START, STEP, STOP
@@ -149,7 +125,7 @@ def play(sets, hosts, native_fmu_dir, native3_fmu_dir, tmp_path_factory):
     def get(version, platform):
         key = (version, platform)
         if key not in runs:
-            host = _host(hosts, platform)
+            host = _host(platform_hosts, platform)
             if sets["built"][version] is not None and host.platform.name not in sets["built"][version]:
                 need(f"no toolchain for {platform}: the variants were not built for it")
             plans, names = [], []
@@ -184,7 +160,7 @@ def report(request):
         return
     with capture.global_and_fixture_disabled():  # fixture teardown output is captured otherwise
         tr.write_line("")
-        tr.write_sep("-", "platform_host: worst |platform - x86-64 Linux| / peak, per FMU")
+        tr.write_sep("-", "platform_host: worst |platform - x86-64 Linux| / peak, per set (HersSystem: the bump)")
         for (version, platform), per in sorted(WORST.items()):
             cells = ", ".join(f"{m} {'bit for bit' if d == 0 else f'{d:.2g}'}" for m, d in sorted(per.items()))
             tr.write_line(f"FMI {version}.0 {platform} ({P.by_name(platform).runs}): {cells}")
@@ -230,10 +206,9 @@ def allowed(names, ref):
 
 
 def worst_family(model):
-    """The FMU a set belongs to, for the report: HersController, QuarterCar, Road_random, Road (other profiles)."""
-    if model.startswith("HersController"):
-        return "HersController"
-    return model if model in ("QuarterCar", "Road_random", "HersSystem") else "Road"
+    """Where the report puts a set: the controller sets together (all bit for bit or not), each road profile and
+    the others by name."""
+    return "HersController*" if model.startswith("HersController") else model
 
 
 # ------------------------------------------------------------------------------------------------ the reference
@@ -312,11 +287,11 @@ def test_fmi3_binaries_match_linux(play, platform, record_property):
     _compare(play, 3, platform, record_property)
 
 
-def test_the_windows_hosts_need_no_mingw_dll(hosts):
+def test_the_windows_hosts_need_no_mingw_dll(platform_hosts):
     """The .exe files import KERNEL32 and msvcrt only (-static), so wine runs them with nothing installed."""
     lief = pytest.importorskip("lief")
     for name in ("x86_64-windows", "x86-windows"):
-        host = _host(hosts, name)
+        host = _host(platform_hosts, name)
         exe = lief.parse(str(host.exe))  # kept: lief's iterators die with their binary
         dlls = {i.name.lower() for i in exe.imports}
         assert dlls <= {"kernel32.dll", "msvcrt.dll"}, (name, dlls)
@@ -330,3 +305,21 @@ def test_the_comparison_can_fail(play):
     assert bits(npc[:, 1:]) != bits(sky[:, 1:])
     a, b = table(runs["Road_random"][1]), table(runs["Road_sine"][1])
     assert np.max(relative(a[:, 1:], b[:, 1:])) > LIBM_TOLERANCE
+
+
+def test_the_pythonfmu_win64_binary_does_not_load_under_wine(fmu_dir, platform_hosts, tmp_path):
+    """pythonfmu's own win64 binary (the pythonfmu build ships it unguarded) under wine: LoadLibraryA fails, and
+    wine's loader names python3.dll as the one DLL it cannot find (MSVCP140, VCRUNTIME140 and the UCRT are wine's
+    own): it needs a Windows CPython on PATH, which this machine cannot have.  Run, not assumed."""
+    import subprocess
+
+    host = _host(platform_hosts, "x86_64-windows")
+    m = PH.Unpacked.of(fmu_dir / "HersController.fmu", tmp_path / "HersController")
+    plan = tmp_path / "plan.txt"
+    plan.write_text(f"{m.fmu_line(host, 'HersController', resources=True)}\nrun 0.0 0.001 1\n")
+    host.wine.start(host.prefix[0])
+    proc = subprocess.run([*host.prefix, str(host.exe), host.path(plan)], capture_output=True, text=True, timeout=120,
+                          env=dict(host.wine.env, WINEDEBUG="err+module"))
+    assert proc.returncode == 2 and "cannot load library" in proc.stderr, proc.stderr[-2000:]
+    missing = set(re.findall(r"Library (\S+) \(which is needed by", proc.stderr))
+    assert missing == {"python3.dll"}, proc.stderr[-2000:]

@@ -1,10 +1,10 @@
 /*
  * platform_host.c - a co-simulation host with no Python in it, for every platform the native FMUs ship:
  * it loads FMI 2.0 and FMI 3.0 co-simulation FMUs (dlopen on POSIX, LoadLibraryA on Windows), wires them as
- * a plan file says and runs them with cosim's Gauss-Seidel scheme (cosim/master.py): at each communication
- * point t_k = t0 + k h every FMU with inputs, in plan order, gets its inputs (links from the present outputs,
- * table rows of t_k), steps and is read; the FMUs without inputs (the road) go last, so everyone samples them
- * at the step start.  Initialization follows cosim too: instantiate, (FMI 2.0: setupExperiment with a stop
+ * a plan file says and runs them with cosim's Gauss-Seidel scheme (cosim/master.py; or its Jacobi scheme): at
+ * each communication point t_k = t0 + k h every FMU with inputs, in plan order, gets its inputs (links from the
+ * present outputs, table rows of t_k), steps and is read; the FMUs without inputs (the road) go last, so everyone
+ * samples them at the step start.  Initialization follows cosim too: instantiate, (FMI 2.0: setupExperiment with a stop
  * time), values, enterInitializationMode for all, then per FMU in stepping order: inputs,
  * exitInitializationMode.  A single FMU driven by a table is a cross-check run (docs/cross-check.md).
  *
@@ -21,6 +21,8 @@
  *     record NAME VR [real|int|bool]              an output (or any variable) to print, default real
  *     run T0 H N                                  N steps of H from T0
  *     time                                        also print the wall time per step to stderr
+ *     jacobi                                      step as cosim's Jacobi scheme (every input from the outputs
+ *                                                 at t_k, then every FMU steps) instead of Gauss-Seidel
  *     end                                         run the system so far, free it and start a new one
  * The end of the plan is an end.  C99; compiled by tests/support/platform_host.py for each platform.
  */
@@ -151,7 +153,7 @@ static int rec_fmu[MAX_RECORD], rec_type[MAX_RECORD], n_rec;
 static unsigned rec_vr[MAX_RECORD];
 static double t0, h;
 static long n_steps;
-static int timed;
+static int timed, jacobi;
 
 static void die(const char *what, const char *detail) {
     fprintf(stderr, "platform_host: %s: %s\n", what, detail);
@@ -160,9 +162,14 @@ static void die(const char *what, const char *detail) {
 
 static void logger2(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
                     fmi2String message, ...) {
+    va_list args; /* FMI 2.0: the message is a printf format for the arguments that follow */
     (void)env;
     (void)category;
-    fprintf(stderr, "[%s status %d] %s\n", name, (int)status, message);
+    fprintf(stderr, "[%s status %d] ", name, (int)status);
+    va_start(args, message);
+    vfprintf(stderr, message, args);
+    va_end(args);
+    fputc('\n', stderr);
 }
 
 static void logger3(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
@@ -398,9 +405,14 @@ static void run_system(void) {
     for (k = 0; k <= n_steps; k++) {
         if (k > 0) {
             double tk = t0 + (double)(k - 1) * h;
-            for (i = 0; i < n_order; i++) {
-                exchange(order[i], k - 1);
-                do_step(&fmus[order[i]], tk, h);
+            if (jacobi) { /* every input from the outputs at t_k, then every FMU steps */
+                for (i = 0; i < n_order; i++) exchange(order[i], k - 1);
+                for (i = 0; i < n_order; i++) do_step(&fmus[order[i]], tk, h);
+            } else {
+                for (i = 0; i < n_order; i++) {
+                    exchange(order[i], k - 1);
+                    do_step(&fmus[order[i]], tk, h);
+                }
             }
         }
         printf("%.17g", t0 + (double)k * h);
@@ -428,7 +440,7 @@ static void run_system(void) {
     t0 = 0.0;
     h = 1e-3;
     n_steps = 0;
-    timed = 0;
+    timed = jacobi = 0;
 }
 
 int main(int argc, char **argv) {
@@ -494,6 +506,8 @@ int main(int argc, char **argv) {
             rec_vr[n_rec++] = (unsigned)strtoul(b, NULL, 10);
         } else if (strncmp(line, "time", 4) == 0) {
             timed = 1;
+        } else if (strncmp(line, "jacobi", 6) == 0) {
+            jacobi = 1;
         } else if (sscanf(line, "run %1023s %1023s %1023s", a, b, c) == 3) {
             t0 = strtod(a, NULL);
             h = strtod(b, NULL);

@@ -31,6 +31,21 @@ def required() -> bool:
     return os.environ.get("CI", "").lower() == "true" or os.environ.get("HERS_REQUIRE_EMULATORS") == "1"
 
 
+def need(reason: str | None) -> None:
+    """Skip with `reason` (if any), or fail where emulators are `required`."""
+    import pytest
+
+    if reason:
+        pytest.fail(reason) if required() else pytest.skip(reason)
+
+
+def host_or_skip(hosts: dict, platform: str) -> "Host":
+    """The Host of `platform` from the platform_hosts fixture, or skip / fail with why there is none."""
+    h = hosts[P.by_name(platform).name]
+    need(h if isinstance(h, str) else None)
+    return h
+
+
 def headers() -> Path:
     from fmus.guard.guard import find_fmi2_headers
     return find_fmi2_headers()
@@ -249,8 +264,17 @@ class Unpacked:
     def library(self, platform: P.Platform) -> Path:
         return self.root / "binaries" / P.folder(platform, self.version) / f"{self.ident}{platform.suffix}"
 
-    def fmu_line(self, host: Host, name: str) -> str:
-        return f"{'fmu' if self.version == 2 else 'fmu3'} {name} {host.path(self.library(host.platform))} {self.token}"
+    def resources(self, host: Host) -> str:
+        """The FMU's resources/ as instantiate wants it on the host's platform: FMI 2.0 a file URI
+        (file:///Z:/... under wine), FMI 3.0 a path that ends in a separator."""
+        res = self.root / "resources"
+        if self.version == 3:
+            return host.path(res) + ("\\" if host.windows else "/")
+        return "file:///" + host.path(res).replace("\\", "/").lstrip("/")
+
+    def fmu_line(self, host: Host, name: str, resources: bool = False) -> str:
+        line = f"{'fmu' if self.version == 2 else 'fmu3'} {name} {host.path(self.library(host.platform))} {self.token}"
+        return f"{line} {self.resources(host)}" if resources else line
 
 
 # ------------------------------------------------------------------------------------------------ plans
