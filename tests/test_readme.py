@@ -114,6 +114,8 @@ def check(cmd, line, made=None, fmu_dir=None):
                 assert m.group(1) in extras, f"pip extra [{m.group(1)}] is not in pyproject.toml"
     elif head == "apt-get":
         assert args[0] in ("update", "install"), line
+    elif head == "dpkg":  # multiarch for wine32 (the win32 DLLs' tests)
+        assert args == ["--add-architecture", "i386"], line
     elif head == "ruff":
         assert args[:1] == ["check"], line
         assert importlib.util.find_spec("ruff") is not None, "ruff is not installed (it is in the [test] extra)"
