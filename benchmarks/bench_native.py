@@ -1,4 +1,4 @@
-"""Cost of the native FMUs with no Python anywhere: tests/support/native_host.c runs the three native FMUs of
+"""Cost of the native FMUs with no Python anywhere: tests/support/platform_host.c (built with gcc) runs the three native FMUs of
 HersSystem.ssp (all 45 connections, cosim's Gauss-Seidel scheme) on the random road with NPC.
 
     python benchmarks/bench_native.py [--seconds 20] [--repeat 5]
@@ -25,20 +25,17 @@ def main(argv=None):
     ap.add_argument("--seconds", type=float, default=20.0, help="simulated time [s] at h = 1 ms")
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args(argv)
-    from fmus.guard.guard import find_fmi2_headers
-    from tests.fmus.test_native_fmus import _plan
+    from tests.support.native import compile_host, host_plan
     with tempfile.TemporaryDirectory(prefix="bench_native_") as tmp:
         tmp = Path(tmp)
         subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--native", "--out", str(tmp / "fmus")],
                        check=True, capture_output=True)
-        exe = tmp / "native_host"
-        subprocess.run(["gcc", "-std=c99", "-O2", f"-I{find_fmi2_headers()}", str(ROOT / "tests" / "support" / "native_host.c"),
-                        "-o", str(exe), "-ldl"], check=True)
+        exe = compile_host(tmp)
         work = tmp / "ssp"
         work.mkdir()
         (work / "HersSystem.ssp").write_bytes((tmp / "fmus" / "HersSystem.ssp").read_bytes())
         n = int(round(args.seconds / 1e-3))
-        plan = _plan(work, VALUES, [], 1e-3, n) + "time\n"
+        plan = host_plan(work, VALUES, [], 1e-3, n) + "time\n"
         (tmp / "plan.txt").write_text(plan)
         links = sum(1 for line in plan.splitlines() if line.startswith("link "))
         calls = 2 * links + 3

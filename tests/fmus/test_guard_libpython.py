@@ -1,6 +1,6 @@
 """The pythonfmu FMUs in a host without Python: the guard loads the libpython that built them.
 
-* tests/support/native_host.c (no libpython linked, no LD_PRELOAD) runs the three pythonfmu FMUs of
+* tests/support/platform_host.c (no libpython linked, no LD_PRELOAD) runs the three pythonfmu FMUs of
   HersSystem.ssp (1 s of the bump, Gauss-Seidel): every recorded output is bit for bit cosim's run of the same
   FMUs in fmpy.
 * What is searched, in order: HERS_FMU_LIBPYTHON, the path recorded at build time, the soname on the loader's
@@ -65,7 +65,7 @@ def _run(host, plan, cwd, **env):
 
 
 def _road(fmu_dir, tmp_path, python=None, n=20):
-    """Road.fmu (guarded again with `python` if given), unpacked, and a native_host plan that runs it alone."""
+    """Road.fmu (guarded again with `python` if given), unpacked, and a platform_host plan that runs it alone."""
     tmp_path.mkdir(parents=True, exist_ok=True)
     fmu = tmp_path / "Road.fmu"
     shutil.copy2(fmu_dir / "Road.fmu", fmu)
@@ -91,7 +91,7 @@ def _bogus(tmp_path, **kw):
 
 
 def _messages(stderr):
-    """(status, text) of each message native_host's logger printed."""
+    """(status, text) of each message platform_host's logger printed."""
     return [(int(s), t) for s, t in re.findall(r"^\[Road status (\d)\] (.*)$", stderr, re.M)]
 
 

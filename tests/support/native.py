@@ -150,13 +150,13 @@ def finite(x):
 
 
 # ------------------------------------------------------------------------------------------------ the C host
-HOST_SOURCE = Path(__file__).with_name("native_host.c")
+HOST_SOURCE = Path(__file__).with_name("platform_host.c")
 
 
 def compile_host(dest_dir: Path) -> Path:
-    """tests/support/native_host.c, a host with no Python in it, compiled into dest_dir."""
+    """tests/support/platform_host.c, a host with no Python in it, compiled for this machine into dest_dir."""
     from fmus.guard.guard import find_fmi2_headers
-    exe = Path(dest_dir) / "native_host"
+    exe = Path(dest_dir) / "platform_host"
     proc = subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{find_fmi2_headers()}",
                            str(HOST_SOURCE), "-o", str(exe), "-ldl"], capture_output=True, text=True)
     if proc.returncode != 0:
@@ -165,7 +165,7 @@ def compile_host(dest_dir: Path) -> Path:
 
 
 def host_plan(ssp_dir: Path, values, signals, h, n, resources=False) -> str:
-    """The plan file of native_host: the FMUs of ssp_dir/HersSystem.ssp (unpacked into ssp_dir/unpacked), its
+    """The plan file of platform_host: the FMUs of ssp_dir/HersSystem.ssp (unpacked into ssp_dir/unpacked), its
     connections, values and records.  ``resources=True`` passes each FMU's resources folder as
     fmuResourceLocation (pythonfmu reads its slave from there; a C model reads none)."""
     from cosim.ssp import read_ssp
