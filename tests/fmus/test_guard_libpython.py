@@ -158,8 +158,8 @@ def test_nothing_loads_one_error_names_everything_tried(fmu_dir, host, tmp_path,
     positions = [text.find(t) for t in tried]
     assert -1 not in positions and positions == sorted(positions), text  # each, in search order
     assert text.count("cannot open shared object file") == (3 if override else 2)
-    # a '%' in a recorded path is text, not a format (the guard doubles it for the host's logger)
-    assert f"built by Python {PY.version} (/opt/hers-test-gone-%%s/bin/python3)" in text
+    # a '%' in a recorded path is text, not a format: the guard doubles it, the host's logger formats it back
+    assert f"built by Python {PY.version} (/opt/hers-test-gone-%s/bin/python3)" in text
     assert f"the host machine needs the shared library of that Python version ({GONE})" in text
     assert f"set {LIBPYTHON_ENV} to its path" in text
 
@@ -180,7 +180,8 @@ def test_the_override_loads_when_the_recorded_path_and_soname_do_not(fmu_dir, ho
     plan = _road(fmu_dir, tmp_path, _bogus(tmp_path))
     proc = _run(host, plan, tmp_path, **{LIBPYTHON_ENV: PY.libpython})
     assert proc.returncode == 0 and proc.stderr == "", proc.stderr[-2000:]
-    assert proc.stdout == ref.stdout and len(proc.stdout.splitlines()) == 21
+    rows = [line for line in proc.stdout.splitlines() if not line.startswith("#")]  # "# end" closes a run
+    assert proc.stdout == ref.stdout and len(rows) == 21
 
 
 def test_an_override_that_does_not_load_is_reported(fmu_dir, host, tmp_path):
