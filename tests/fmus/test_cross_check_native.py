@@ -32,7 +32,7 @@ def native_tree(native_fmu_dir, tmp_path_factory):
 
     d = tmp_path_factory.mktemp("xc_native")
 
-    def copy_built(out_dir, fmi_version, names):
+    def copy_built(out_dir, fmi_version, names, platforms=None):
         assert fmi_version == 2 and Path(out_dir) == d
         return [Path(shutil.copy2(native_fmu_dir / f"{n}.fmu", Path(out_dir) / f"{n}.fmu")) for n in names]
 

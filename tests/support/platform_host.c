@@ -4,8 +4,8 @@
  * a plan file says and runs them with cosim's Gauss-Seidel scheme (cosim/master.py; or its Jacobi scheme): at
  * each communication point t_k = t0 + k h every FMU with inputs, in plan order, gets its inputs (links from the
  * present outputs, table rows of t_k), steps and is read; the FMUs without inputs (the road) go last, so everyone
- * samples them at the step start.  Initialization follows cosim too: instantiate, (FMI 2.0: setupExperiment with a stop
- * time), values, enterInitializationMode for all, then per FMU in stepping order: inputs,
+ * samples them at the step start.  Initialization follows cosim too: instantiate, (FMI 2.0: setupExperiment
+ * with a stop time), values, enterInitializationMode for all, then per FMU in stepping order: inputs,
  * exitInitializationMode.  A single FMU driven by a table is a cross-check run (docs/cross-check.md).
  *
  *     platform_host PLAN   -> one line per communication point: t and the recorded values (%.17g), and
