@@ -48,7 +48,8 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-__all__ = ["build_system", "fmi_version_of", "machines", "SYSTEM_OUTPUTS", "SYSTEM_PARAMETERS", "STEP", "SystemBuildError"]
+__all__ = ["build_system", "fmi_version_of", "machines", "SYSTEM_OUTPUTS", "SYSTEM_PARAMETERS", "STEP",
+           "SystemBuildError"]
 
 #: Container outputs: (component, variable); exposed as "component.variable".
 SYSTEM_OUTPUTS = [("QuarterCar", "z2ddot"), ("QuarterCar", "fd"), ("QuarterCar", "F_tire"),

@@ -347,7 +347,8 @@ static void exchange(int i, long k) {
         double tk = t0 + (double)k * h;
         if (t->fmu != i) continue;
         if (k >= t->n_rows) die("input table has too few rows for the run of", fmus[i].name);
-        if (fabs(row[0] - tk) > 1e-9 * h) die("input table row is not on t0 + k h (no interpolation) for", fmus[i].name);
+        if (fabs(row[0] - tk) > 1e-9 * h) /* the host does not interpolate: a row per t_k */
+            die("input table row is not on t0 + k h for", fmus[i].name);
         for (c = 0; c < t->n_cols; c++) set_real(&fmus[i], t->vr[c], row[1 + c]);
     }
 }
@@ -455,7 +456,8 @@ int main(int argc, char **argv) {
     h = 1e-3;
     while (fgets(line, sizeof line, plan)) {
         int nf, pos = 0, v3 = strncmp(line, "fmu3 ", 5) == 0;
-        if ((nf = sscanf(line, v3 ? "fmu3 %63s %1023s %255s %1023s" : "fmu %63s %1023s %255s %1023s", a, b, c, d)) >= 3) {
+        nf = sscanf(line, v3 ? "fmu3 %63s %1023s %255s %1023s" : "fmu %63s %1023s %255s %1023s", a, b, c, d);
+        if (nf >= 3) {
             Fmu *f = &fmus[n_fmus];
             if (n_fmus == MAX_FMUS) die("too many FMUs", a);
             f->version = v3 ? 3 : 2;
