@@ -21,6 +21,7 @@ third-party master by one `source` attribute.
 Prints each file it wrote; on failure prints one line naming the file and exits 1.
 """
 import argparse
+import subprocess
 import sys
 from pathlib import Path
 
@@ -89,15 +90,19 @@ def main(argv=None):
         for path in build_named(args.names or list(MODELS)):
             print(f"built {path} ({path.stat().st_size / 1024:.0f} kB)")
         if all((out / f"{n}.fmu").exists() for n in MODELS):  # FMI 3.0 too: Ecos runs that SSP
-            from cosim.contract import write_minimal_ssp
-            from cosim.ssp import write_system_ssp
+            from hers_io.contract import write_minimal_ssp
+            from hers_io.ssp import write_system_ssp
             fmus = {n: out / f"{n}.fmu" for n in MODELS}
             for ssp in (write_system_ssp(out / "HersSystem.ssp", fmus), write_minimal_ssp(out / "HersSystemPlain.ssp", fmus)):
                 print(f"built {ssp} ({ssp.stat().st_size / 1024:.0f} kB)")
         if args.cross_check:
-            from fmus.crosscheck import build_cross_check
-            for d in build_cross_check(out / "cross-check", fmu_dir=out, build="native" if args.native else "pythonfmu"):
-                print(f"built {d}")
+            # the references are runs through the master, which the build does not import: its program writes them
+            sys.stdout.flush()
+            done = subprocess.run([sys.executable, "-m", "cosim.crosscheck", str(out / "cross-check"), "--fmu-dir",
+                                   str(out), "--build", "native" if args.native else "pythonfmu",
+                                   "--prog", "build_fmu.py"], cwd=ROOT)
+            if done.returncode:
+                return 1
         if args.system:
             from fmus.system import build_system
             fmu = build_system(out / "HersSystem.ssp", out / "HersSystem.fmu")

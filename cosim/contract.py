@@ -11,6 +11,8 @@ Three kinds of connections make up fmus/HersSystem.ssp:
 * the **measured signals** (optional): QuarterCar.z2ddot and F_tire, read by
   the laws in `LAW_NEEDS`.
 
+The tables are `hers_io.contract`'s (generated from hers_fmu.control.NEEDS), shared with the FMU build.
+
 `couple` keeps every connection both of whose connectors exist, drops an
 optional one that a block lacks (the pair then uses the plain coupling: its
 inputs keep their start value 0, docs/interface.md) and refuses a missing
@@ -21,33 +23,22 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from hers_io import contract as _contract
+from hers_io.contract import (IMPLICIT_CONNECTIONS, LAW_NEEDS, LAW_PARAMETER, MEASURED_CONNECTIONS, MINIMAL_CONTRACT,
+                              PLAIN_CONNECTIONS)
+
+from hers_io.ssp import SspError
+
 from .errors import CosimInputError
-from .ssp import IMPLICIT_CONNECTIONS, MEASURED_CONNECTIONS, PLAIN_CONNECTIONS, write_system_ssp
 
 __all__ = ["MINIMAL_CONTRACT", "OPTIONAL", "IMPLICIT", "MEASURED", "LAW_NEEDS", "LAW_PARAMETER", "ContractError",
            "CouplingWarning", "Dropped", "Coupling", "couple", "enum_values", "write_minimal_ssp"]
-
-#: Each slot's connectors in the minimal contract (docs/interface.md).  The ends of PLAIN_CONNECTIONS,
-#: plus the plant's z2 and z1, which nothing reads but every master records.
-MINIMAL_CONTRACT = {
-    "Road": {"inputs": (), "outputs": ("q",)},
-    "QuarterCar": {"inputs": ("F", "q"), "outputs": ("z2", "z1", "z2dot", "z1dot", "fd", "vd")},
-    "HersController": {"inputs": ("fd", "vd", "z2dot", "z1dot"), "outputs": ("F",)},
-}
 
 IMPLICIT = "implicit coupling"
 MEASURED = "measured signal"
 #: Connection -> why it is optional.  Any other connection of a system must find both its connectors.
 OPTIONAL = {**{c: IMPLICIT for c in IMPLICIT_CONNECTIONS if c not in PLAIN_CONNECTIONS + MEASURED_CONNECTIONS},
             **{c: MEASURED for c in MEASURED_CONNECTIONS}}
-
-#: The Integer parameter that selects a block's control law; its description enumerates the laws
-#: ("0 = passive, 1 = npc, ...").
-LAW_PARAMETER = "controller"
-#: Law -> the inputs it reads beyond the minimal contract's fd, vd, z2dot, z1dot.  Kept as data here
-#: (cosim does not import the control code); tests/cosim/test_contract.py checks it against
-#: hers_fmu.control.NEEDS and the FMU's inputs.
-LAW_NEEDS = {"add": ("z2ddot",), "sh_add": ("z2ddot",), "lqr": ("F_tire",)}
 
 
 class ContractError(CosimInputError):
@@ -284,11 +275,8 @@ def enum_values(var):
 
 
 def write_minimal_ssp(path, fmus, name="HersSystemPlain", stop_time=10.0):
-    """Write an SSP with the minimal contract only: PLAIN_CONNECTIONS and the `MINIMAL_CONTRACT` connectors.
-
-    Third-party masters (fmpy.simulate_ssp, Ecos, libcosim) set and get every
-    connector an SSD declares, so this file declares nothing beyond the
-    contract: a block that meets it swaps in by its component's ``source``.
-    """
-    outputs = {comp: MINIMAL_CONTRACT[comp]["outputs"] for comp in fmus if comp in MINIMAL_CONTRACT}
-    return write_system_ssp(path, fmus, PLAIN_CONNECTIONS, name=name, stop_time=stop_time, outputs=outputs)
+    """`hers_io.contract.write_minimal_ssp` (the minimal contract only), raising CosimInputError."""
+    try:
+        return _contract.write_minimal_ssp(path, fmus, name, stop_time)
+    except SspError as e:
+        raise CosimInputError(str(e)) from None

@@ -1,205 +1,33 @@
-"""SSP 1.0 system files: write fmus/HersSystem.ssp, read any SSP (or .ssd) into a `System`.
+"""SSP 1.0 system files for the master: `hers_io.ssp` with cosim's error family.
 
-The archive holds SystemStructure.ssd and the FMUs under resources/.  Each
-component names its FMU in one `source` attribute, so swapping a block is a
-one-attribute edit (or a `[system.components]` entry in a scenario file).
+The reading and writing live in hers_io, under both the FMU build and the master;
+the connection tables in `hers_io.contract`.
 """
-import tempfile
-import zipfile
-from dataclasses import dataclass, field
-from pathlib import Path
-from xml.etree import ElementTree as ET
-
-from hers_fmu.constants import N_TABLE
+from hers_io import ssp as _ssp
+from hers_io.contract import IMPLICIT_CONNECTIONS, MEASURED_CONNECTIONS, PLAIN_CONNECTIONS
+from hers_io.ssp import SSC_NS, SSD_NS, Connection, System
 
 from .errors import CosimInputError, MissingFileError
 
-__all__ = ["System", "Connection", "PLAIN_CONNECTIONS", "IMPLICIT_CONNECTIONS", "MEASURED_CONNECTIONS", "write_system_ssp", "read_ssp",
-           "SSD_NS", "SSC_NS"]
-
-SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
-SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+__all__ = ["System", "Connection", "PLAIN_CONNECTIONS", "IMPLICIT_CONNECTIONS", "MEASURED_CONNECTIONS", "write_system_ssp",
+           "read_ssp", "SSD_NS", "SSC_NS"]
 
 
-@dataclass(frozen=True)
-class Connection:
-    """One signal: start component.connector -> end component.connector."""
-
-    start: str
-    start_connector: str
-    end: str
-    end_connector: str
-
-
-@dataclass
-class System:
-    """A co-simulation system: components (name -> FMU path) and connections, in file order."""
-
-    name: str
-    components: dict
-    connections: list
-    start_time: float = 0.0
-    stop_time: float = None
-    base_dir: Path = None
-    _tmp: object = field(default=None, repr=False)
-
-    def order(self):
-        """Components in order of first appearance in the connections (Gauss-Seidel order)."""
-        seen = []
-        for c in self.connections:
-            for name in (c.start, c.end):
-                if name not in seen:
-                    seen.append(name)
-        return seen + [n for n in self.components if n not in seen]
-
-
-def _conn(spec):
-    a, b = spec.split("->")
-    s, sc = a.strip().split(".")
-    e, ec = b.strip().split(".")
-    return Connection(s, sc, e, ec)
-
-
-#: The minimal contract (docs/interface.md): F only from the controller.
-PLAIN_CONNECTIONS = [_conn(s) for s in (
-    "Road.q -> QuarterCar.q",
-    "QuarterCar.fd -> HersController.fd", "QuarterCar.vd -> HersController.vd",
-    "QuarterCar.z2dot -> HersController.z2dot", "QuarterCar.z1dot -> HersController.z1dot",
-    "HersController.F -> QuarterCar.F",
-)]
-#: Plus the optional signals of the implicit coupling (docs/performance.md): the damper's force-velocity table
-#: for the held current (17 points), its tangent, and the road ramp.
-IMPLICIT_CONNECTIONS = PLAIN_CONNECTIONS + [_conn(s) for s in (
-    "Road.qdot -> QuarterCar.qdot",
-    "HersController.dF_dvd -> QuarterCar.dF_dvd", "HersController.F_0 -> QuarterCar.F_0",
-)] + [_conn(f"HersController.fv_{k}_{j} -> QuarterCar.fv_{k}_{j}") for j in range(1, N_TABLE + 1)
-   for k in ("vd", "F")]
-
-
-#: The measured signals of the acceleration- and tyre-driven laws (docs/controllers.md): add and sh_add read z2ddot, lqr
-#: reads F_tire.  Part of the default system; not of PLAIN_CONNECTIONS, whose plant may be a vendor FMU.
-MEASURED_CONNECTIONS = [_conn(s) for s in (
-    "QuarterCar.z2ddot -> HersController.z2ddot", "QuarterCar.F_tire -> HersController.F_tire",
-)]
-IMPLICIT_CONNECTIONS = IMPLICIT_CONNECTIONS + MEASURED_CONNECTIONS
-
-
-def _connector_kinds(connections):
-    kinds = {}
-    for c in connections:
-        kinds.setdefault(c.start, {})[c.start_connector] = "output"
-        kinds.setdefault(c.end, {})[c.end_connector] = "input"
-    return kinds
+def _cosim_error(e):
+    return (MissingFileError if isinstance(e, FileNotFoundError) else CosimInputError)(str(e))
 
 
 def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=10.0, outputs=None):
-    """Write an SSP 1.0 archive holding SystemStructure.ssd and the given FMUs.
-
-    Parameters
-    ----------
-    path : path-like
-        Target .ssp file.
-    fmus : dict of str -> path-like
-        Component name -> FMU file; stored as resources/<file name>.
-    connections : list of Connection
-        Default `IMPLICIT_CONNECTIONS`.
-    outputs : dict of str -> list of str, or None
-        Component -> unconnected outputs to declare as connectors.  None
-        declares every Real output of each FMU (masters such as
-        fmpy.simulate_ssp record connectors only); a dict declares only these
-        besides the connected ones (cosim.contract.write_minimal_ssp).
-    """
-    path = Path(path)
-    connections = IMPLICIT_CONNECTIONS if connections is None else connections
-    ET.register_namespace("ssd", SSD_NS)
-    ET.register_namespace("ssc", SSC_NS)
-    root = ET.Element(f"{{{SSD_NS}}}SystemStructureDescription", version="1.0", name=name)
-    system = ET.SubElement(root, f"{{{SSD_NS}}}System", name=name)
-    elements = ET.SubElement(system, f"{{{SSD_NS}}}Elements")
-    kinds = _connector_kinds(connections)
-    from fmpy import read_model_description
-    for comp, fmu in fmus.items():
-        # declare every Real output, connected or not: masters such as fmpy.simulate_ssp record connectors only
-        real_out = [v.name for v in read_model_description(str(fmu)).modelVariables
-                    if v.causality == "output" and v.type in ("Real", "Float64")]  # FMI 2.0 / 3.0
-        for v in (real_out if outputs is None else outputs.get(comp, ())):
-            if v not in real_out:
-                raise CosimInputError(f"outputs: {comp} ({Path(fmu).name}) has no Real output {v!r}")
-            kinds.setdefault(comp, {}).setdefault(v, "output")
-        el = ET.SubElement(elements, f"{{{SSD_NS}}}Component", name=comp, type="application/x-fmu-sharedlibrary",
-                           source=f"resources/{Path(fmu).name}")
-        conns = ET.SubElement(el, f"{{{SSD_NS}}}Connectors")
-        for conn_name, kind in kinds.get(comp, {}).items():
-            c = ET.SubElement(conns, f"{{{SSD_NS}}}Connector", name=conn_name, kind=kind)
-            ET.SubElement(c, f"{{{SSC_NS}}}Real")
-    cons = ET.SubElement(system, f"{{{SSD_NS}}}Connections")
-    for c in connections:
-        ET.SubElement(cons, f"{{{SSD_NS}}}Connection", startElement=c.start, startConnector=c.start_connector,
-                      endElement=c.end, endConnector=c.end_connector)
-    ET.SubElement(root, f"{{{SSD_NS}}}DefaultExperiment", startTime="0", stopTime=repr(float(stop_time)))
-    ET.indent(root)
-    xml = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
-    tmp = path.with_suffix(".ssp.tmp")
-    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-        z.writestr("SystemStructure.ssd", xml)
-        for fmu in fmus.values():
-            z.write(fmu, f"resources/{Path(fmu).name}")
-    tmp.replace(path)
-    return path
-
-
-#: (resolved path, size, mtime) of an .ssp -> its extraction, shared by the Systems read from it in this process.
-_EXTRACTED = {}
-_KEEP_EXTRACTED = 16
-
-
-def _extracted(path):
-    """The archive extracted once per process and content version (a sweep reads the same SSP per run).
-
-    The folder lives as long as a System (its ``_tmp``) or this small cache refers to it.
-    """
-    st = path.stat()
-    key = (str(path.resolve()), st.st_size, st.st_mtime_ns)
-    tmp = _EXTRACTED.get(key)
-    if tmp is None or not Path(tmp.name).is_dir():
-        tmp = tempfile.TemporaryDirectory(prefix="hers_ssp_")
-        with zipfile.ZipFile(path) as z:
-            z.extractall(tmp.name)
-        while len(_EXTRACTED) >= _KEEP_EXTRACTED:
-            _EXTRACTED.pop(next(iter(_EXTRACTED)))
-        _EXTRACTED[key] = tmp
-    return tmp
+    """`hers_io.ssp.write_system_ssp`, raising CosimInputError."""
+    try:
+        return _ssp.write_system_ssp(path, fmus, connections, name, stop_time, outputs)
+    except _ssp.SspError as e:
+        raise _cosim_error(e) from None
 
 
 def read_ssp(path):
-    """Read an .ssp archive (extracted to a temporary folder) or a bare .ssd file.
-
-    Component sources are resolved to FMU file paths.  Raises MissingFileError
-    naming the FMU if a source is missing.
-    """
-    path = Path(path)
-    if not path.exists():
-        raise MissingFileError(f"system file {path} does not exist; run `python build_fmu.py`")
-    tmp = None
-    if path.suffix == ".ssp":
-        tmp = _extracted(path)
-        base = Path(tmp.name)
-        ssd = base / "SystemStructure.ssd"
-    else:
-        base, ssd = path.parent, path
-    root = ET.parse(ssd).getroot()
-    ns = {"ssd": SSD_NS}
-    system = root.find("ssd:System", ns)
-    comps = {}
-    for el in system.find("ssd:Elements", ns).findall("ssd:Component", ns):
-        src = base / el.get("source")
-        if not src.exists():
-            raise MissingFileError(f"component {el.get('name')} of {path}: FMU {el.get('source')} not found")
-        comps[el.get("name")] = src
-    connections = [Connection(c.get("startElement"), c.get("startConnector"), c.get("endElement"),
-                              c.get("endConnector"))
-                   for c in system.find("ssd:Connections", ns).findall("ssd:Connection", ns)]
-    de = root.find("ssd:DefaultExperiment", ns)
-    start = float(de.get("startTime", 0.0)) if de is not None else 0.0
-    stop = float(de.get("stopTime")) if de is not None and de.get("stopTime") else None
-    return System(system.get("name") or root.get("name"), comps, connections, start, stop, base, tmp)
+    """`hers_io.ssp.read_ssp`, raising MissingFileError (a CosimInputError) for a missing file or FMU."""
+    try:
+        return _ssp.read_ssp(path)
+    except _ssp.SspError as e:
+        raise _cosim_error(e) from None

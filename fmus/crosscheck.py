@@ -46,7 +46,7 @@ from pathlib import Path
 import hers_fmu
 from fmus.build import Variant, build
 
-__all__ = ["Case", "cases", "build_cross_check", "model_dir", "controller_inputs", "quarter_car_inputs",
+__all__ = ["Case", "Planned", "cases", "prepare", "write_set", "grid", "model_dir", "controller_inputs", "quarter_car_inputs",
            "regimes", "CONTROLLER_OUTPUTS", "QUARTER_CAR_OUTPUTS", "ROAD_OUTPUTS", "START", "STOP", "STEP", "REL_TOL",
            "TOOL", "NATIVE_TOOL", "TOOLS", "write_csv"]
 
@@ -363,47 +363,53 @@ def _place_fmus(selected, root, fmu_dir):
                                                    platforms=[P.HOST]), zip(native, ifaces)))
 
 
-def build_cross_check(root, fmu_dir=None, only=None, case_list=None, build="pythonfmu"):
-    """Write the cross-check tree under `root` and return the model folders.
+@dataclass
+class Planned:
+    """One set ready to run: its case, model folder, FMU, communication points and input table."""
 
-    Parameters
-    ----------
-    root : path-like
-        The tree starts at ``root/fmus/2.0/cs/linux64/...``.
-    fmu_dir : path-like or None
-        Folder with the FMUs ``python build_fmu.py`` (or ``--native``) built; a case whose FMU is there is
-        copied instead of rebuilt.  Variants are always built.
-    only : iterable of str or None
-        Model names to write (default: all).
-    case_list : list of Case or None
-        Default ``cases(build)``.
-    build : str
-        "pythonfmu" or "native", for the default case list.
-    """
+    case: Case
+    folder: Path
+    fmu: Path
+    time: object
+    driven: dict
+    inputs: dict
+
+
+def grid():
+    """The communication points START, START + STEP, ..., STOP of every set."""
     import numpy as np
 
-    from cosim.master import FmuCache, replay
+    return START + STEP * np.arange(int(round((STOP - START) / STEP)) + 1)
 
-    out = []
-    n = int(round((STOP - START) / STEP))
-    time = START + STEP * np.arange(n + 1)
+
+def prepare(root, fmu_dir=None, only=None, case_list=None, build="pythonfmu"):
+    """Place (or build) the FMU of every selected set in its folder under `root`; return the `Planned` sets.
+
+    The arguments are those of `cosim.crosscheck.build_cross_check`, which runs the sets through the
+    master and hands each reference to `write_set`.
+    """
+    time = grid()
     selected = [c for c in (case_list or cases(build)) if only is None or c.model in only]
     _place_fmus(selected, root, fmu_dir)
-    with FmuCache() as cache:
-        for case in selected:
-            d = model_dir(root, case.model, tool=TOOLS[case.build])
-            fmu = d / f"{case.model}.fmu"
-            driven = case.inputs(time) if case.inputs else {}
-            inputs = _all_inputs(fmu, driven, len(time))
-            table = {"time": time, **inputs}
-            res = replay(fmu, table, STEP, cache=cache, name=case.model)
-            if len(res.time) != n + 1 or np.max(np.abs(res.time - time)) > 1e-12:
-                raise RuntimeError(f"{case.model}: the run gave {len(res.time)} rows, expected {n + 1}")
-            ref = {name: res[name] for name in case.outputs}
-            if inputs:
-                write_csv(d / f"{case.model}_in.csv", time, inputs)
-            write_csv(d / f"{case.model}_ref.csv", time, ref, booleans=_booleans(fmu))
-            _write_opt(d / f"{case.model}_ref.opt")
-            (d / "ReadMe.md").write_text(_readme(case, fmu, inputs or None, driven, ref, _parameters(fmu)))
-            out.append(d)
+    out = []
+    for case in selected:
+        d = model_dir(root, case.model, tool=TOOLS[case.build])
+        fmu = d / f"{case.model}.fmu"
+        driven = case.inputs(time) if case.inputs else {}
+        out.append(Planned(case, d, fmu, time, driven, _all_inputs(fmu, driven, len(time))))
     return out
+
+
+def write_set(plan, result):
+    """Write the set's files beside its FMU: _in.csv, _ref.csv (the `case.outputs` of `result`), _ref.opt, ReadMe.
+
+    `result` maps output names to arrays over `plan.time` (a run of the FMU on `plan.inputs`).
+    """
+    case, d, fmu = plan.case, plan.folder, plan.fmu
+    ref = {name: result[name] for name in case.outputs}
+    if plan.inputs:
+        write_csv(d / f"{case.model}_in.csv", plan.time, plan.inputs)
+    write_csv(d / f"{case.model}_ref.csv", plan.time, ref, booleans=_booleans(fmu))
+    _write_opt(d / f"{case.model}_ref.opt")
+    (d / "ReadMe.md").write_text(_readme(case, fmu, plan.inputs or None, plan.driven, ref, _parameters(fmu)))
+    return d

@@ -109,7 +109,7 @@ def build_system(ssp, target, fmus=None, outputs=None, parameters=None, step=STE
     from fmpy import read_model_description
     from fmu_manipulation_toolbox.container import FMUContainer
 
-    from cosim.ssp import read_ssp
+    from hers_io.ssp import read_ssp
 
     target = Path(target)
     outputs = SYSTEM_OUTPUTS if outputs is None else outputs

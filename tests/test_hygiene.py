@@ -43,6 +43,25 @@ def test_cosim_reaches_the_physics_only_through_the_fmus():
                 assert name in COSIM_MAY_IMPORT, f"{path.name} imports {name}"
 
 
+def test_the_fmu_build_imports_no_cosim():
+    """The FMU build stands below the master: fmus/ and build_fmu.py share hers_io with it, never import it."""
+    for path in [ROOT / "build_fmu.py", *(ROOT / "fmus").rglob("*.py")]:
+        for name, _ in _imports(path):
+            assert name.split(".")[0] != "cosim", f"{path.relative_to(ROOT)} imports {name}"
+
+
+def test_hers_io_is_the_bottom_of_the_build_and_the_master():
+    """hers_io (the files both read and write) imports neither side nor fmpy; of hers_fmu, the law table and
+    the constants."""
+    for path in (ROOT / "hers_io").rglob("*.py"):
+        for name, level in _imports(path):
+            if level:
+                continue
+            assert name.split(".")[0] not in ("fmus", "cosim", "fmpy", "pythonfmu"), f"{path.name} imports {name}"
+            if name.startswith("hers_fmu"):
+                assert name in ("hers_fmu.control", "hers_fmu.constants"), f"{path.name} imports {name}"
+
+
 def test_the_shared_constants_are_data_only():
     """hers_fmu.constants may be imported by cosim because it holds numbers, not physics."""
     assert list(_imports(ROOT / "hers_fmu" / "constants.py")) == []

@@ -237,7 +237,7 @@ def test_plant_and_road_runs_exercise_the_model(tree, model):
 def test_references_are_reproducible(tree, tmp_path):
     """A second, independent build of two sets (a variant FMU built again, and the road) writes the same
     _in.csv and _ref.csv, byte for byte: the references are the FMUs' output, not an accident of one run."""
-    from fmus.crosscheck import build_cross_check
+    from cosim.crosscheck import build_cross_check
 
     build_cross_check(tmp_path, only={"HersController_lqr", "Road_random"})
     for model in ("HersController_lqr", "Road_random"):

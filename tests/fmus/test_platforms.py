@@ -79,7 +79,8 @@ def sets(native_fmu_dir, native3_fmu_dir, tmp_path_factory):
     _ref.csv bit for bit, `test_the_reference_host_plays_every_set_as_its_reference`); with
     HERS_PLATFORM_FMI3_VARIANTS=1 the FMI 3.0 variants are built for RUN[3] as well (60 more compiles).
     """
-    from fmus.crosscheck import NATIVE_TOOL, build_cross_check, cases, model_dir
+    from cosim.crosscheck import build_cross_check
+    from fmus.crosscheck import NATIVE_TOOL, cases, model_dir
     from fmus.native import interface
     from fmus.native.build import build_native
 

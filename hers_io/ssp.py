@@ -1,0 +1,182 @@
+"""SSP 1.0 system files: write HersSystem.ssp, read any SSP (or .ssd) into a `System`.
+
+The archive holds SystemStructure.ssd and the FMUs under resources/.  Each
+component names its FMU in one `source` attribute, so swapping a block is a
+one-attribute edit (or a `[system.components]` entry in a scenario file).
+The connections of the default system are `hers_io.contract`'s.
+"""
+import tempfile
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+from . import model_description
+
+__all__ = ["System", "Connection", "SspError", "SspFileMissing", "write_system_ssp", "read_ssp", "SSD_NS",
+           "SSC_NS"]
+
+SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
+SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+
+
+class SspError(ValueError):
+    """A system file or its arguments are at fault; the message says what was given and what is allowed."""
+
+
+class SspFileMissing(SspError, FileNotFoundError):
+    """The system file, or an FMU it names, does not exist."""
+
+
+@dataclass(frozen=True)
+class Connection:
+    """One signal: start component.connector -> end component.connector."""
+
+    start: str
+    start_connector: str
+    end: str
+    end_connector: str
+
+
+@dataclass
+class System:
+    """A co-simulation system: components (name -> FMU path) and connections, in file order."""
+
+    name: str
+    components: dict
+    connections: list
+    start_time: float = 0.0
+    stop_time: float = None
+    base_dir: Path = None
+    _tmp: object = field(default=None, repr=False)
+
+    def order(self):
+        """Components in order of first appearance in the connections (Gauss-Seidel order)."""
+        seen = []
+        for c in self.connections:
+            for name in (c.start, c.end):
+                if name not in seen:
+                    seen.append(name)
+        return seen + [n for n in self.components if n not in seen]
+
+
+def _connector_kinds(connections):
+    kinds = {}
+    for c in connections:
+        kinds.setdefault(c.start, {})[c.start_connector] = "output"
+        kinds.setdefault(c.end, {})[c.end_connector] = "input"
+    return kinds
+
+
+def write_system_ssp(path, fmus, connections=None, name="HersSystem", stop_time=10.0, outputs=None):
+    """Write an SSP 1.0 archive holding SystemStructure.ssd and the given FMUs.
+
+    Parameters
+    ----------
+    path : path-like
+        Target .ssp file.
+    fmus : dict of str -> path-like
+        Component name -> FMU file; stored as resources/<file name>.
+    connections : list of Connection
+        Default `hers_io.contract.IMPLICIT_CONNECTIONS`.
+    outputs : dict of str -> list of str, or None
+        Component -> unconnected outputs to declare as connectors.  None
+        declares every Real output of each FMU (masters such as
+        fmpy.simulate_ssp record connectors only); a dict declares only these
+        besides the connected ones (hers_io.contract.write_minimal_ssp).
+    """
+    path = Path(path)
+    if connections is None:
+        from .contract import IMPLICIT_CONNECTIONS  # the contract builds on this module
+        connections = IMPLICIT_CONNECTIONS
+    ET.register_namespace("ssd", SSD_NS)
+    ET.register_namespace("ssc", SSC_NS)
+    root = ET.Element(f"{{{SSD_NS}}}SystemStructureDescription", version="1.0", name=name)
+    system = ET.SubElement(root, f"{{{SSD_NS}}}System", name=name)
+    elements = ET.SubElement(system, f"{{{SSD_NS}}}Elements")
+    kinds = _connector_kinds(connections)
+    for comp, fmu in fmus.items():
+        # declare every Real output, connected or not: masters such as fmpy.simulate_ssp record connectors only
+        real_out = [v.name for v in model_description.read(fmu).variables
+                    if v.causality == "output" and v.type in ("Real", "Float64")]  # FMI 2.0 / 3.0
+        for v in (real_out if outputs is None else outputs.get(comp, ())):
+            if v not in real_out:
+                raise SspError(f"outputs: {comp} ({Path(fmu).name}) has no Real output {v!r}")
+            kinds.setdefault(comp, {}).setdefault(v, "output")
+        el = ET.SubElement(elements, f"{{{SSD_NS}}}Component", name=comp, type="application/x-fmu-sharedlibrary",
+                           source=f"resources/{Path(fmu).name}")
+        conns = ET.SubElement(el, f"{{{SSD_NS}}}Connectors")
+        for conn_name, kind in kinds.get(comp, {}).items():
+            c = ET.SubElement(conns, f"{{{SSD_NS}}}Connector", name=conn_name, kind=kind)
+            ET.SubElement(c, f"{{{SSC_NS}}}Real")
+    cons = ET.SubElement(system, f"{{{SSD_NS}}}Connections")
+    for c in connections:
+        ET.SubElement(cons, f"{{{SSD_NS}}}Connection", startElement=c.start, startConnector=c.start_connector,
+                      endElement=c.end, endConnector=c.end_connector)
+    ET.SubElement(root, f"{{{SSD_NS}}}DefaultExperiment", startTime="0", stopTime=repr(float(stop_time)))
+    ET.indent(root)
+    xml = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+    tmp = path.with_suffix(".ssp.tmp")
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("SystemStructure.ssd", xml)
+        for fmu in fmus.values():
+            z.write(fmu, f"resources/{Path(fmu).name}")
+    tmp.replace(path)
+    return path
+
+
+#: (resolved path, size, mtime) of an .ssp -> its extraction, shared by the Systems read from it in this process.
+_EXTRACTED = {}
+_KEEP_EXTRACTED = 16
+
+
+def _extracted(path):
+    """The archive extracted once per process and content version (a sweep reads the same SSP per run).
+
+    The folder lives as long as a System (its ``_tmp``) or this small cache refers to it.
+    """
+    st = path.stat()
+    key = (str(path.resolve()), st.st_size, st.st_mtime_ns)
+    tmp = _EXTRACTED.get(key)
+    if tmp is None or not Path(tmp.name).is_dir():
+        tmp = tempfile.TemporaryDirectory(prefix="hers_ssp_")
+        with zipfile.ZipFile(path) as z:
+            z.extractall(tmp.name)
+        while len(_EXTRACTED) >= _KEEP_EXTRACTED:
+            _EXTRACTED.pop(next(iter(_EXTRACTED)))
+        _EXTRACTED[key] = tmp
+    return tmp
+
+
+def read_ssp(path):
+    """Read an .ssp archive (extracted to a temporary folder) or a bare .ssd file.
+
+    Component sources are resolved to FMU file paths.  Raises SspFileMissing
+    naming the FMU if a source is missing.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise SspFileMissing(f"system file {path} does not exist; run `python build_fmu.py`")
+    tmp = None
+    if path.suffix == ".ssp":
+        tmp = _extracted(path)
+        base = Path(tmp.name)
+        ssd = base / "SystemStructure.ssd"
+    else:
+        base, ssd = path.parent, path
+    root = ET.parse(ssd).getroot()
+    ns = {"ssd": SSD_NS}
+    system = root.find("ssd:System", ns)
+    comps = {}
+    for el in system.find("ssd:Elements", ns).findall("ssd:Component", ns):
+        src = base / el.get("source")
+        if not src.exists():
+            raise SspFileMissing(f"component {el.get('name')} of {path}: FMU {el.get('source')} not found")
+        comps[el.get("name")] = src
+    connections = [Connection(c.get("startElement"), c.get("startConnector"), c.get("endElement"),
+                              c.get("endConnector"))
+                   for c in system.find("ssd:Connections", ns).findall("ssd:Connection", ns)]
+    de = root.find("ssd:DefaultExperiment", ns)
+    start = float(de.get("startTime", 0.0)) if de is not None else 0.0
+    stop = float(de.get("stopTime")) if de is not None and de.get("stopTime") else None
+    return System(system.get("name") or root.get("name"), comps, connections, start, stop, base, tmp)
