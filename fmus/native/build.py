@@ -304,6 +304,8 @@ def build_native(name: str, out_dir, fmi_version: int = 2, iface: I.Interface | 
         root = Path(tmp) / "fmu"
         sources = root / "sources"
         _stage_sources(name, fmi_version, sources)
+        if name == "HersController":  # its LAWS table, from hers_fmu.control.NEEDS
+            (sources / "hers_laws.h").write_text(I.law_table_header(), encoding="ascii")
         guid = I.native_guid(iface, _digest(sources))
         (sources / "model_interface.h").write_text(I.model_interface_header(iface, guid), encoding="utf-8")
         (sources / "fmi_version.h").write_text(

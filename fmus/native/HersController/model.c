@@ -359,13 +359,11 @@ static Demand law_npc_harvest(const Measurement *m, const Ctrl *c, const Hesa *h
     return demand_of(D_CURRENT, (1.0 - w) * i_npc + w * i_h);
 }
 
-/* the registry of hers_fmu.control, by the ids of the controller parameter */
-static Law *const LAWS[] = {
-    [controller_passive] = law_passive, [controller_npc] = law_npc, [controller_skyhook] = law_skyhook,
-    [controller_groundhook] = law_groundhook, [controller_hybrid] = law_hybrid, [controller_add] = law_add,
-    [controller_sh_add] = law_sh_add, [controller_pdd] = law_pdd, [controller_lqr] = law_lqr,
-    [controller_npc_harvest] = law_npc_harvest,
-};
+/* the registry of hers_fmu.control, by the ids of the controller parameter (hers_laws.h, generated from it) */
+#include "hers_laws.h"
+#define LAW_ENTRY(name) [controller_##name] = law_##name,
+static Law *const LAWS[] = {HERS_LAWS(LAW_ENTRY)};
+#undef LAW_ENTRY
 typedef char every_law_has_c_code[sizeof LAWS / sizeof LAWS[0] == N_controller ? 1 : -1];
 
 /* control.IDEAL_AS: a law whose demand needs the HESA's generator runs another law on the ideal damper */
