@@ -48,6 +48,8 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
+from hers_io import model_description
+
 __all__ = ["build_system", "fmi_version_of", "machines", "SYSTEM_OUTPUTS", "SYSTEM_PARAMETERS", "STEP",
            "SystemBuildError"]
 
@@ -234,13 +236,10 @@ def _complete_model_description(fmu, embedded, exposed, ssp_name, fmi_version):
     """Units, ranges and licence attributes the tool does not write, taken from the embedded FMUs."""
     import hers_fmu
 
-    trees = {}
-    for comp, path in embedded.items():
-        with zipfile.ZipFile(path) as z:
-            trees[comp] = ET.fromstring(z.read("modelDescription.xml"))
+    trees = {comp: model_description.xml_root(path) for comp, path in embedded.items()}
     with zipfile.ZipFile(fmu) as z:
         items = [(i, z.read(i)) for i in z.infolist()]
-    md = next(ET.fromstring(data) for info, data in items if info.filename == "modelDescription.xml")
+    md = next(model_description.xml_root(data) for info, data in items if info.filename == "modelDescription.xml")
     tools = sorted({t.get("generationTool", "?") for t in trees.values()})
     md.set("author", "hers-fmu")
     md.set("license", "MIT")
@@ -281,8 +280,8 @@ def _embedded_licenses(path):
     """(generationTool, [licence file names]) of one embedded FMU, read from its archive."""
     from fmus.licenses import LICENSE_DIR
 
+    tool = model_description.xml_root(path).get("generationTool", "?")
     with zipfile.ZipFile(path) as z:
-        tool = ET.fromstring(z.read("modelDescription.xml")).get("generationTool", "?")
         files = sorted(n[len(LICENSE_DIR) + 1:] for n in z.namelist()
                        if n.startswith(LICENSE_DIR + "/") and n.count("/") == 2 and n != f"{LICENSE_DIR}/README.txt")
     return tool, files

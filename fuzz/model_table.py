@@ -26,11 +26,10 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+from hers_io import model_description
+
 __all__ = ["table_text", "write_table"]
 
-_FMI2_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration")
-_FMI3_TYPES = ("Float32", "Float64", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64",
-               "UInt64", "Boolean", "String", "Binary", "Enumeration", "Clock")
 # the table's flag names (FMI 2.0's) and the attribute FMI 3.0 spells them with
 _FLAGS = {"canGetAndSetFMUstate": "canGetAndSetFMUState", "canSerializeFMUstate": "canSerializeFMUState",
           "providesDirectionalDerivative": "providesDirectionalDerivatives",
@@ -39,15 +38,6 @@ _FLAGS = {"canGetAndSetFMUstate": "canGetAndSetFMUState", "canSerializeFMUstate"
 
 def _hex(text: str | None) -> str:
     return "-" if text is None else (text.encode("utf-8").hex() or "00")
-
-
-def _default_initial(causality: str, variability: str) -> str:
-    """FMI 2.0 section 2.2.7 (FMI 3.0 table 22 gives the same defaults for these cases)."""
-    if causality == "parameter" or (causality in ("output", "local") and variability == "constant"):
-        return "exact"
-    if causality in ("calculatedParameter", "output", "local"):
-        return "calculated"
-    return "-"  # input, independent (FMI 2.0: no initial)
 
 
 def _flag(el: ET.Element, attribute: str, name: str) -> str:
@@ -68,17 +58,15 @@ def _number(text: str | None, is_string: bool) -> str:
     return repr(float(text)) if any(c in text for c in ".eEnN") else str(int(text))
 
 
-def table_text(model_description: bytes | str, options: dict[str, str] | None = None) -> str:
+def table_text(model_description_xml: bytes | str, options: dict[str, str] | None = None) -> str:
     """The text of target.tbl for one modelDescription.xml (FMI 2.0 or 3.0, co-simulation)."""
-    root = ET.fromstring(model_description)
-    version = root.get("fmiVersion", "")
+    md = model_description.read(model_description_xml)
+    version, root, cs = md.fmi_version, md.root, md.co_simulation
     if not version.startswith(("2.", "3.")):
         raise ValueError(f"fmiVersion must be 2.x or 3.x but was {version!r}")
-    cs = root.find("CoSimulation")
     if cs is None:
         raise ValueError("modelDescription.xml has no <CoSimulation> element")
-    guid = root.get("guid") if version.startswith("2.") else root.get("instantiationToken")
-    lines = [f"fmiVersion {version}", f"modelIdentifier {cs.get('modelIdentifier')}", f"guid {_hex(guid)}"]
+    lines = [f"fmiVersion {version}", f"modelIdentifier {md.model_identifier}", f"guid {_hex(md.guid)}"]
     lines += [f"flag {name} {_flag(cs, name if version.startswith('2.') else name3, name)}"
               for name, name3 in _FLAGS.items()]
     if not version.startswith("2."):  # FMI 3.0: event mode, and the other interfaces an instance may have
@@ -86,32 +74,12 @@ def table_text(model_description: bytes | str, options: dict[str, str] | None = 
                   f"flag modelExchange {int(root.find('ModelExchange') is not None)}",
                   f"flag scheduledExecution {int(root.find('ScheduledExecution') is not None)}"]
     lines += [f"category {_hex(c.get('name'))}" for c in root.iter("Category") if c.get("name")]
-    variables = root.find("ModelVariables")
-    for el in (variables if variables is not None else []):
-        if version.startswith("2."):
-            if el.tag != "ScalarVariable":
-                continue
-            type_el = next((c for c in el if c.tag in _FMI2_TYPES), None)
-            if type_el is None:
-                raise ValueError(f"variable {el.get('name')!r} has no type element")
-            vtype = "Integer" if type_el.tag == "Enumeration" else type_el.tag
-        else:
-            if el.tag not in _FMI3_TYPES:
-                continue
-            type_el, vtype = el, el.tag
-        causality = el.get("causality", "local")
-        variability = el.get("variability", "continuous" if vtype in ("Real", "Float64", "Float32")
-                             else "discrete")
-        initial = el.get("initial") or _default_initial(causality, variability)
+    for v in md.variables:
+        vtype = "Integer" if v.type == "Enumeration" and version.startswith("2.") else v.type
         is_string = vtype in ("String", "Binary")
-        start = type_el.get("start")
-        if start is None and is_string:  # FMI 3.0 writes <Start value="..."/> children
-            child = type_el.find("Start")
-            start = child.get("value") if child is not None else None
         lines.append(" ".join([
-            "var", vtype, str(int(el.get("valueReference"))), causality, variability, initial,
-            _number(start, is_string), _number(type_el.get("min"), False),
-            _number(type_el.get("max"), False), _hex(el.get("name", ""))]))
+            "var", vtype, str(v.value_reference), v.causality, v.variability, v.initial or "-",
+            _number(v.start, is_string), _number(v.min, False), _number(v.max, False), _hex(v.name or "")]))
     for key, value in (options or {}).items():
         lines.append(f"option {key} {value}")
     return "\n".join(lines) + "\n"

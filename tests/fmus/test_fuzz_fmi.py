@@ -50,8 +50,6 @@ import subprocess
 import sys
 import tempfile
 import time
-import xml.etree.ElementTree as ET
-import zipfile
 from ctypes import byref, c_double, c_int, c_size_t, c_uint, c_void_p
 from dataclasses import dataclass
 from pathlib import Path
@@ -101,17 +99,6 @@ def may_set(var, state):
     return False
 
 
-def default_initial(causality, variability):
-    """FMI 2.0 section 2.2.7, the default of `initial`."""
-    if causality == "parameter":
-        return "exact"
-    if causality == "calculatedParameter":
-        return "calculated"
-    if causality in ("output", "local"):
-        return "exact" if variability == "constant" else "calculated"
-    return None
-
-
 def past_stop(t, h, stop):
     """t + h is clearly past stopTime (FMI 2.0 section 2.1.6: the FMU has to return fmi2Error)."""
     return stop is not None and t + h > stop + 1e-6 * max(1.0, abs(stop))
@@ -139,25 +126,21 @@ class ModelInfo:
     """What the oracle needs from modelDescription.xml, parsed here (not through fmpy)."""
 
     def __init__(self, fmu_path: Path, unzipdir: str):
-        with zipfile.ZipFile(fmu_path) as z:
-            root = ET.fromstring(z.read("modelDescription.xml"))
+        from hers_io import model_description
+
+        md = model_description.read(fmu_path)
         self.path, self.unzipdir = Path(fmu_path), unzipdir
-        self.name = root.get("modelName")
-        self.guid = root.get("guid")
-        self.ident = root.find("CoSimulation").get("modelIdentifier")
+        self.name, self.guid, self.ident = md.model_name, md.guid, md.model_identifier
         self.vars: list[Var] = []
-        for sv in root.find("ModelVariables"):
-            el = next(c for c in sv if c.tag in ("Real", "Integer", "Boolean", "String", "Enumeration"))
-            vtype = "Integer" if el.tag == "Enumeration" else el.tag
-            caus, var = sv.get("causality", "local"), sv.get("variability", "continuous")
+        for v in md.variables:
+            vtype = "Integer" if v.type == "Enumeration" else v.type
             conv = {"Real": float, "Integer": int, "Boolean": lambda s: s.strip().lower() in ("true", "1"),
                     "String": str}[vtype]
-            start = conv(el.get("start")) if el.get("start") is not None else None
             num = float if vtype == "Real" else int
-            self.vars.append(Var(sv.get("name"), int(sv.get("valueReference")), vtype, caus, var,
-                                 sv.get("initial") or default_initial(caus, var), start,
-                                 num(el.get("min")) if el.get("min") is not None else None,
-                                 num(el.get("max")) if el.get("max") is not None else None))
+            self.vars.append(Var(v.name, v.value_reference, vtype, v.causality, v.variability, v.initial,
+                                 conv(v.start) if v.start is not None else None,
+                                 num(v.min) if v.min is not None else None,
+                                 num(v.max) if v.max is not None else None))
         self.by_name = {v.name: v for v in self.vars}
         self.of_type = {t: [v for v in self.vars if v.type == t] for t in ("Real", "Integer", "Boolean")}
         self.outputs = [v for v in self.vars if v.causality == "output"]

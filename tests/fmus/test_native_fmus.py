@@ -52,8 +52,9 @@ FMI3_DIFFERENCES = {
 
 
 def _md(fmu):
-    with zipfile.ZipFile(fmu) as z:
-        return ET.fromstring(z.read("modelDescription.xml"))
+    from hers_io.model_description import xml_root
+
+    return xml_root(fmu)
 
 
 # ------------------------------------------------------------------------------------------------ interface
@@ -537,7 +538,7 @@ def test_directional_derivative_is_the_damper_slope(native_fmu_dir, native3_fmu_
     finally:
         s.terminate()
         s.freeInstance()
-    ms = ET.fromstring(zipfile.ZipFile(path).read("modelDescription.xml")).find("ModelStructure/Outputs")
+    ms = _md(path).find("ModelStructure/Outputs")
     index = {v.name: i + 1 for i, v in enumerate(md.modelVariables)}
     deps = {u.get("index"): u.get("dependencies") for u in ms}
     assert deps[str(index["F"])] == str(index["vd"]) and deps[str(index["P_net"])] == ""

@@ -13,7 +13,6 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
-import xml.etree.ElementTree as ET
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -234,25 +233,15 @@ class Unpacked:
 
     @classmethod
     def of(cls, fmu: Path, dest: Path) -> "Unpacked":
+        from hers_io import model_description
+
         dest = Path(dest)
         with zipfile.ZipFile(fmu) as z:
             z.extractall(dest)
-        md = ET.parse(dest / "modelDescription.xml").getroot()
-        version = int(md.get("fmiVersion").split(".")[0])
-        out = []
-        if version == 2:
-            for sv in md.find("ModelVariables"):
-                el = next(c for c in sv if c.tag in _TYPES)
-                out.append(Var(sv.get("name"), int(sv.get("valueReference")), _TYPES[el.tag], sv.get("causality"),
-                               el.get("start")))
-            token = md.get("guid")
-        else:
-            for v in md.find("ModelVariables"):
-                if v.tag in _TYPES:
-                    out.append(Var(v.get("name"), int(v.get("valueReference")), _TYPES[v.tag], v.get("causality"),
-                                   v.get("start")))
-            token = md.get("instantiationToken")
-        return cls(Path(fmu), dest, version, md.find("CoSimulation").get("modelIdentifier"), token, out)
+        md = model_description.read(dest)
+        out = [Var(v.name, v.value_reference, _TYPES[v.type], v.causality, v.start) for v in md.variables
+               if v.type in _TYPES]
+        return cls(Path(fmu), dest, md.major, md.model_identifier, md.guid, out)
 
     def var(self, name: str) -> Var:
         return next(v for v in self.vars if v.name == name)
