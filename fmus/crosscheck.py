@@ -23,7 +23,8 @@ with that value as its declared default (`fmus.build.Variant`).  The FMUs are ot
 The references come from the FMUs themselves: each FMU is run standalone by this project's driver
 `cosim.master.replay` (inputs of row k set, then doStep(t_k, h); row k + 1 holds the outputs after the
 step, row 0 those after initialization with the inputs of row 0), which is what fmpy.simulate_fmu and the
-cross-check importers do with an input file.  tests/fmus/test_cross_check.py runs every set again with
+cross-check importers do with an input file.  This module places the FMUs and writes the files (`prepare`,
+`write_set`); `cosim.crosscheck.build_cross_check` runs them between, since the build imports no master.  tests/fmus/test_cross_check.py runs every set again with
 fmpy.simulate_fmu and checks it with fmpy's cross-check validator.
 
 Two builds, two exporting-tool folders.  ``cases("native")`` gives the same sets, the same inputs and
@@ -45,6 +46,7 @@ from pathlib import Path
 
 import hers_fmu
 from fmus.build import Variant, build
+from hers_io import model_description
 
 __all__ = ["Case", "Planned", "cases", "prepare", "write_set", "grid", "model_dir", "controller_inputs", "quarter_car_inputs",
            "regimes", "CONTROLLER_OUTPUTS", "QUARTER_CAR_OUTPUTS", "ROAD_OUTPUTS", "START", "STOP", "STEP", "REL_TOL",
@@ -261,9 +263,7 @@ _BUILD_TEXT = {
 
 
 def _readme(case, fmu, inputs, driven, ref, params):
-    from fmpy import read_model_description
-
-    md = read_model_description(str(fmu))
+    md = model_description.read(fmu)
     how, needs, command = _BUILD_TEXT[case.build]
     starts = ", ".join(f"{k} = {v!r}" for k, v in (case.variant.starts if case.variant else {}).items())
     n = int(round((STOP - START) / STEP))
@@ -271,8 +271,8 @@ def _readme(case, fmu, inputs, driven, ref, params):
         f"# {case.model}: FMI cross-check reference set", "",
         case.about, "",
         "## The FMU", "",
-        f"- `{case.model}.fmu`: FMI {md.fmiVersion} co-simulation, model identifier "
-        f"`{md.coSimulation.modelIdentifier}`, {how.format(tool=md.generationTool, version=TOOLS[case.build][1])}.",
+        f"- `{case.model}.fmu`: FMI {md.fmi_version} co-simulation, model identifier "
+        f"`{md.model_identifier}`, {how.format(tool=md.generation_tool, version=TOOLS[case.build][1])}.",
         f"- Default values: {'those of the model, except ' + starts if starts else 'those of the model'}; "
         "nothing is set by the importer (the cross-check rules have no parameter file).",
         needs,
@@ -307,9 +307,8 @@ def _all_inputs(fmu, driven, n):
     The rules want the input file's variables to match the FMU's inputs; an importer then sets them all.
     """
     import numpy as np
-    from fmpy import read_model_description
 
-    names = [v for v in read_model_description(str(fmu)).modelVariables if v.causality == "input"]
+    names = [v for v in model_description.read(fmu).variables if v.causality == "input"]
     unknown = set(driven) - {v.name for v in names}
     if unknown:
         raise RuntimeError(f"{fmu.name} has no input {sorted(unknown)[0]!r}")
@@ -317,16 +316,12 @@ def _all_inputs(fmu, driven, n):
 
 
 def _booleans(fmu):
-    from fmpy import read_model_description
-
-    return {v.name for v in read_model_description(str(fmu)).modelVariables if v.type == "Boolean"}
+    return {v.name for v in model_description.read(fmu).variables if v.type == "Boolean"}
 
 
 def _parameters(fmu):
-    from fmpy import read_model_description
-
     out = {}
-    for v in read_model_description(str(fmu)).modelVariables:
+    for v in model_description.read(fmu).variables:
         if v.causality == "parameter" and v.start is not None and v.type == "Real":
             out[v.name] = float(v.start)
     return out

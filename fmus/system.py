@@ -78,9 +78,7 @@ class _Errors(logging.Handler):
 def fmi_version_of(fmus):
     """The FMI major version (2 or 3) shared by the FMU files `fmus` ({component: path}); the container's
     interface has that version.  A mix of versions, or another version, raises SystemBuildError."""
-    from fmpy import read_model_description
-
-    versions = {comp: read_model_description(str(path)).fmiVersion for comp, path in fmus.items()}
+    versions = {comp: model_description.read(path).fmi_version for comp, path in fmus.items()}
     majors = {comp: v.split(".", 1)[0] for comp, v in versions.items()}
     if len(set(majors.values())) != 1:
         raise SystemBuildError("the FMUs mix FMI versions (" + ", ".join(f"{c}: {v}" for c, v in versions.items())

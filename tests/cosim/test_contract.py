@@ -1,9 +1,9 @@
 """cosim/contract.py: the FMU contract as data, checked against the physics, the FMUs and the SSP files.
 
-cosim may not import hers_fmu.control (tests/test_hygiene.py), so the table of which law reads which
-measured signal lives twice: `hers_fmu.control.NEEDS` (Measurement fields) and
-`cosim.contract.LAW_NEEDS` (HersController inputs). These tests keep the two, the FMU's enumeration
-of the laws and the connection lists of cosim/ssp.py from drifting apart.
+Which law reads which measured signal is written once, `hers_fmu.control.NEEDS` (Measurement fields);
+hers_io.contract generates `LAW_NEEDS` (HersController inputs) and the measured connections from it, and
+fmus/native/interface.py the C law table.  These tests pin the translation to FMU inputs and keep the
+tables, the FMU's enumeration of the laws and the SSP files from drifting apart.
 """
 import zipfile
 from xml.etree import ElementTree as ET
@@ -37,6 +37,17 @@ def test_law_needs_match_the_control_laws(fmu_dir):
     translated = {law: tuple(sorted(FIELD_INPUT[f] for f in fields)) for law, fields in NEEDS.items() if fields}
     assert {law: tuple(sorted(s)) for law, s in LAW_NEEDS.items()} == translated
     assert set(LAW_NEEDS) <= set(LAWS)
+
+
+def test_the_c_law_table_lists_every_law_by_id():
+    """hers_laws.h (HersController's LAWS table) names each law of control.NEEDS, in the order of the ids."""
+    import re
+
+    from fmus.native.interface import law_table_header
+
+    listed = re.findall(r"^    X\((\w+)\)", law_table_header(), re.MULTILINE)
+    assert listed == sorted(NEEDS, key=LAW_IDS.__getitem__)
+    assert [LAW_IDS[law] for law in listed] == list(range(len(LAW_IDS)))
 
 
 def test_the_fmu_enumerates_the_laws_by_their_registry_ids(ours):
