@@ -188,7 +188,8 @@ class Demand(NamedTuple):
 
 LAWS = {}      # name -> function
 LAW_IDS = {}   # name -> integer id (HersController's `controller` parameter)
-NEEDS = {}     # name -> signals beyond fd, vd, z2dot, z1dot that the law reads ("z2ddot", "tire_defl")
+NEEDS = {}     # name -> signals beyond fd, vd, z2dot, z1dot that the law reads ("z2ddot", "tire_defl"); the one
+#               table of them: hers_io.contract and the C law table (fmus/native/interface.py) are made from it
 IDEAL_AS = {}  # name -> the law it stands for on the ideal damper, where it differs (hers_fmu.damper)
 
 
