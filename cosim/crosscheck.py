@@ -56,11 +56,11 @@ def main(argv=None):
     ap.add_argument("--prog", default=ap.prog, help=argparse.SUPPRESS)  # the caller named in a failure's line
     args = ap.parse_args(argv)
     try:
-        for d in build_cross_check(args.root, fmu_dir=args.fmu_dir, build=args.build):
-            print(f"built {d}")
+        folders = build_cross_check(args.root, fmu_dir=args.fmu_dir, build=args.build)
     except (BuildError, RuntimeError, FileNotFoundError) as e:
         print(f"{args.prog}: {e}", file=sys.stderr)
         return 1
+    print("".join(f"built {d}\n" for d in folders), end="")
     return 0
 
 
