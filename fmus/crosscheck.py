@@ -23,7 +23,8 @@ with that value as its declared default (`fmus.build.Variant`).  The FMUs are ot
 The references come from the FMUs themselves: each FMU is run standalone by this project's driver
 `cosim.master.replay` (inputs of row k set, then doStep(t_k, h); row k + 1 holds the outputs after the
 step, row 0 those after initialization with the inputs of row 0), which is what fmpy.simulate_fmu and the
-cross-check importers do with an input file.  tests/fmus/test_cross_check.py runs every set again with
+cross-check importers do with an input file.  This module places the FMUs and writes the files (`prepare`,
+`write_set`); `cosim.crosscheck.build_cross_check` runs them between, since the build imports no master.  tests/fmus/test_cross_check.py runs every set again with
 fmpy.simulate_fmu and checks it with fmpy's cross-check validator.
 
 Two builds, two exporting-tool folders.  ``cases("native")`` gives the same sets, the same inputs and
@@ -45,8 +46,9 @@ from pathlib import Path
 
 import hers_fmu
 from fmus.build import Variant, build
+from hers_io import model_description
 
-__all__ = ["Case", "cases", "build_cross_check", "model_dir", "controller_inputs", "quarter_car_inputs",
+__all__ = ["Case", "Planned", "cases", "prepare", "write_set", "grid", "model_dir", "controller_inputs", "quarter_car_inputs",
            "regimes", "CONTROLLER_OUTPUTS", "QUARTER_CAR_OUTPUTS", "ROAD_OUTPUTS", "START", "STOP", "STEP", "REL_TOL",
            "TOOL", "NATIVE_TOOL", "TOOLS", "write_csv"]
 
@@ -261,9 +263,7 @@ _BUILD_TEXT = {
 
 
 def _readme(case, fmu, inputs, driven, ref, params):
-    from fmpy import read_model_description
-
-    md = read_model_description(str(fmu))
+    md = model_description.read(fmu)
     how, needs, command = _BUILD_TEXT[case.build]
     starts = ", ".join(f"{k} = {v!r}" for k, v in (case.variant.starts if case.variant else {}).items())
     n = int(round((STOP - START) / STEP))
@@ -271,8 +271,8 @@ def _readme(case, fmu, inputs, driven, ref, params):
         f"# {case.model}: FMI cross-check reference set", "",
         case.about, "",
         "## The FMU", "",
-        f"- `{case.model}.fmu`: FMI {md.fmiVersion} co-simulation, model identifier "
-        f"`{md.coSimulation.modelIdentifier}`, {how.format(tool=md.generationTool, version=TOOLS[case.build][1])}.",
+        f"- `{case.model}.fmu`: FMI {md.fmi_version} co-simulation, model identifier "
+        f"`{md.model_identifier}`, {how.format(tool=md.generation_tool, version=TOOLS[case.build][1])}.",
         f"- Default values: {'those of the model, except ' + starts if starts else 'those of the model'}; "
         "nothing is set by the importer (the cross-check rules have no parameter file).",
         needs,
@@ -307,9 +307,8 @@ def _all_inputs(fmu, driven, n):
     The rules want the input file's variables to match the FMU's inputs; an importer then sets them all.
     """
     import numpy as np
-    from fmpy import read_model_description
 
-    names = [v for v in read_model_description(str(fmu)).modelVariables if v.causality == "input"]
+    names = [v for v in model_description.read(fmu).variables if v.causality == "input"]
     unknown = set(driven) - {v.name for v in names}
     if unknown:
         raise RuntimeError(f"{fmu.name} has no input {sorted(unknown)[0]!r}")
@@ -317,16 +316,12 @@ def _all_inputs(fmu, driven, n):
 
 
 def _booleans(fmu):
-    from fmpy import read_model_description
-
-    return {v.name for v in read_model_description(str(fmu)).modelVariables if v.type == "Boolean"}
+    return {v.name for v in model_description.read(fmu).variables if v.type == "Boolean"}
 
 
 def _parameters(fmu):
-    from fmpy import read_model_description
-
     out = {}
-    for v in read_model_description(str(fmu)).modelVariables:
+    for v in model_description.read(fmu).variables:
         if v.causality == "parameter" and v.start is not None and v.type == "Real":
             out[v.name] = float(v.start)
     return out
@@ -363,47 +358,53 @@ def _place_fmus(selected, root, fmu_dir):
                                                    platforms=[P.HOST]), zip(native, ifaces)))
 
 
-def build_cross_check(root, fmu_dir=None, only=None, case_list=None, build="pythonfmu"):
-    """Write the cross-check tree under `root` and return the model folders.
+@dataclass
+class Planned:
+    """One set ready to run: its case, model folder, FMU, communication points and input table."""
 
-    Parameters
-    ----------
-    root : path-like
-        The tree starts at ``root/fmus/2.0/cs/linux64/...``.
-    fmu_dir : path-like or None
-        Folder with the FMUs ``python build_fmu.py`` (or ``--native``) built; a case whose FMU is there is
-        copied instead of rebuilt.  Variants are always built.
-    only : iterable of str or None
-        Model names to write (default: all).
-    case_list : list of Case or None
-        Default ``cases(build)``.
-    build : str
-        "pythonfmu" or "native", for the default case list.
-    """
+    case: Case
+    folder: Path
+    fmu: Path
+    time: object
+    driven: dict
+    inputs: dict
+
+
+def grid():
+    """The communication points START, START + STEP, ..., STOP of every set."""
     import numpy as np
 
-    from cosim.master import FmuCache, replay
+    return START + STEP * np.arange(int(round((STOP - START) / STEP)) + 1)
 
-    out = []
-    n = int(round((STOP - START) / STEP))
-    time = START + STEP * np.arange(n + 1)
+
+def prepare(root, fmu_dir=None, only=None, case_list=None, build="pythonfmu"):
+    """Place (or build) the FMU of every selected set in its folder under `root`; return the `Planned` sets.
+
+    The arguments are those of `cosim.crosscheck.build_cross_check`, which runs the sets through the
+    master and hands each reference to `write_set`.
+    """
+    time = grid()
     selected = [c for c in (case_list or cases(build)) if only is None or c.model in only]
     _place_fmus(selected, root, fmu_dir)
-    with FmuCache() as cache:
-        for case in selected:
-            d = model_dir(root, case.model, tool=TOOLS[case.build])
-            fmu = d / f"{case.model}.fmu"
-            driven = case.inputs(time) if case.inputs else {}
-            inputs = _all_inputs(fmu, driven, len(time))
-            table = {"time": time, **inputs}
-            res = replay(fmu, table, STEP, cache=cache, name=case.model)
-            if len(res.time) != n + 1 or np.max(np.abs(res.time - time)) > 1e-12:
-                raise RuntimeError(f"{case.model}: the run gave {len(res.time)} rows, expected {n + 1}")
-            ref = {name: res[name] for name in case.outputs}
-            if inputs:
-                write_csv(d / f"{case.model}_in.csv", time, inputs)
-            write_csv(d / f"{case.model}_ref.csv", time, ref, booleans=_booleans(fmu))
-            _write_opt(d / f"{case.model}_ref.opt")
-            (d / "ReadMe.md").write_text(_readme(case, fmu, inputs or None, driven, ref, _parameters(fmu)))
-            out.append(d)
+    out = []
+    for case in selected:
+        d = model_dir(root, case.model, tool=TOOLS[case.build])
+        fmu = d / f"{case.model}.fmu"
+        driven = case.inputs(time) if case.inputs else {}
+        out.append(Planned(case, d, fmu, time, driven, _all_inputs(fmu, driven, len(time))))
     return out
+
+
+def write_set(plan, result):
+    """Write the set's files beside its FMU: _in.csv, _ref.csv (the `case.outputs` of `result`), _ref.opt, ReadMe.
+
+    `result` maps output names to arrays over `plan.time` (a run of the FMU on `plan.inputs`).
+    """
+    case, d, fmu = plan.case, plan.folder, plan.fmu
+    ref = {name: result[name] for name in case.outputs}
+    if plan.inputs:
+        write_csv(d / f"{case.model}_in.csv", plan.time, plan.inputs)
+    write_csv(d / f"{case.model}_ref.csv", plan.time, ref, booleans=_booleans(fmu))
+    _write_opt(d / f"{case.model}_ref.opt")
+    (d / "ReadMe.md").write_text(_readme(case, fmu, plan.inputs or None, plan.driven, ref, _parameters(fmu)))
+    return d
