@@ -17,7 +17,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from .stepping import CALLS
+from .step_calls import CALLS
 
 __all__ = ["library", "reason", "plan", "SOURCE", "cache_dir"]
 

@@ -20,12 +20,11 @@ result when an FMU fails mid-run.
 """
 import ctypes
 
+from . import kernel as _kernel
 from .fmu import FMI_WARNING
 
-__all__ = ["Pool", "Stepper", "CALLS"]
+__all__ = ["Pool", "Stepper"]
 
-#: FMI functions of a step, indexed by the kernel's call code.
-CALLS = ("fmi2SetReal", "fmi2DoStep", "fmi2GetReal", "fmi2GetBoolean")
 _D = ctypes.sizeof(ctypes.c_double)
 
 
@@ -87,7 +86,6 @@ class Stepper:
         self.name = "python"
         self._c = None
         if kernel:
-            from . import kernel as _kernel
             self._c = _kernel.plan(self)
             if self._c is not None:
                 self.name = "c"
