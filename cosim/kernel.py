@@ -4,7 +4,7 @@ The shared library goes to ``$HERS_COSIM_CACHE`` (default ``$XDG_CACHE_HOME/hers
 ``~/.cache/hers-fmu``), named by a hash of the source, the compiler's version and the platform, so a
 changed source or compiler builds a new one and concurrent processes (sweep workers) never see a
 half-written file.  Without a working compiler `library()` returns None, `reason()` says why, and
-`cosim.stepping.Stepper` runs its Python loop instead: the same calls, the same numbers.
+`cosim.step_loop.Stepper` runs its Python loop instead: the same calls, the same numbers.
 ``HERS_COSIM_KERNEL=0`` forces the Python loop.  ``CC`` names the compiler (default: cc, else gcc).
 """
 import ctypes
@@ -175,6 +175,6 @@ class _Kernel:
 
 
 def plan(stepper):
-    """A kernel run for `stepper` (cosim.stepping.Stepper), or None when the kernel cannot be built here."""
+    """A kernel run for `stepper` (cosim.step_loop.Stepper), or None when the kernel cannot be built here."""
     fn = library()
     return None if fn is None else _Kernel(fn, stepper)

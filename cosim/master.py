@@ -36,7 +36,7 @@ from .errors import CosimInputError
 from .fmu import FMI_ERROR, FMI_WARNING, LOAD, STATUS, CosimError, FmuCache, FmuUnit
 from .recording import Result, finish, open_recorder
 from .ssp import System
-from .stepping import Pool, Stepper, runs
+from .step_loop import Pool, Stepper, runs
 from .workarounds import defuse_pythonfmu_exit, make_callbacks, repair_fmpy_logger
 
 # CosimError, FmuCache, LOAD, STATUS, Result and the workarounds are re-exported: callers import them from here
