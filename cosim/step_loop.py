@@ -10,7 +10,7 @@ step at ``rows``; it returns ``(steps done, failure)``, where failure is None or
 t, status)`` of the first call that returned more than fmi2Warning.  Two implementations with the same
 call order and arithmetic (t_k = t0 + k h):
 
-* the C kernel (cosim/stepper.c, compiled at first use by `cosim.kernel`), which calls the FMUs'
+* the C kernel (cosim/stepper.c, compiled at first use by `cosim.step_loop_loader`), which calls the FMUs'
   functions through the pointers fmpy loaded, without returning to Python between steps;
 * the Python loop below, the reference and the fallback when no C compiler is available
   (``HERS_COSIM_KERNEL=0`` forces it).
@@ -20,7 +20,7 @@ result when an FMU fails mid-run.
 """
 import ctypes
 
-from . import kernel as _kernel
+from . import step_loop_loader
 from .fmu import FMI_WARNING
 
 __all__ = ["Pool", "Stepper"]
@@ -76,7 +76,7 @@ class Stepper:
     table : ndarray or None
         Table values, one row per communication point, copied into the pool's table slice at t_k.
     kernel : bool
-        Use the C kernel if it can be built here (`cosim.kernel`).
+        Use the C kernel if it can be built here (`cosim.step_loop_loader`).
     """
 
     def __init__(self, pool, order, record, row_len, t0, h, gauss_seidel, table=None, kernel=True):
@@ -86,7 +86,7 @@ class Stepper:
         self.name = "python"
         self._c = None
         if kernel:
-            self._c = _kernel.plan(self)
+            self._c = step_loop_loader.plan(self)
             if self._c is not None:
                 self.name = "c"
         if self._c is None:

@@ -1,8 +1,8 @@
 /* The stepping loop of cosim.master in C: blocks of communication steps without returning to Python.
  *
- * Built by cosim/kernel.py with the host's C compiler at first use and cached; loaded with ctypes.  It
- * calls each FMU's fmi2SetReal, fmi2DoStep, fmi2GetReal and fmi2GetBoolean through the function
- * pointers fmpy loaded, in exactly the order of the Python loop of cosim/step_loop.py (the reference;
+ * Built by cosim/step_loop_loader.py with the host's C compiler at first use and cached; loaded with
+ * ctypes.  It calls each FMU's fmi2SetReal, fmi2DoStep, fmi2GetReal and fmi2GetBoolean through the
+ * function pointers fmpy loaded, in exactly the order of the Python loop of cosim/step_loop.py (the reference;
  * tests/cosim/test_stepper.py checks the two bit for bit):
  *
  *   for k in [k0, k1):  t = t0 + k h
@@ -31,7 +31,7 @@ typedef int (*do_step_t)(void *, double, double, int);
 typedef int (*get_real_t)(void *, const unsigned int *, size_t, double *);
 typedef int (*get_bool_t)(void *, const unsigned int *, size_t, int *);
 
-/* One FMU instance.  Field order and types mirror cosim/kernel.py's _Unit. */
+/* One FMU instance.  Field order and types mirror cosim/step_loop_loader.py's _Unit. */
 typedef struct {
     void *component;
     set_real_t set_real;
@@ -52,7 +52,7 @@ typedef struct {
     double *bout_slots;      /* u's Booleans as doubles: the pool right after `out` */
 } HersUnit;
 
-/* One run.  Mirrors cosim/kernel.py's _Plan. */
+/* One run.  Mirrors cosim/step_loop_loader.py's _Plan. */
 typedef struct {
     HersUnit *units;         /* in stepping order */
     size_t n_units;

@@ -56,5 +56,5 @@ def test_the_cycle_finder_finds_a_cycle():
 
 def test_cosim_has_no_import_cycle():
     graph = _graph()
-    assert graph["cosim.kernel"] and "cosim.kernel" in graph["cosim.step_loop"]  # the graph is read
+    assert graph["cosim.step_loop_loader"] and "cosim.step_loop_loader" in graph["cosim.step_loop"]  # the graph is read
     assert _cycle(graph) is None, " -> ".join(_cycle(graph))

@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "fixtures" / "faulty"))
 
 from build_faulty import build_faulty  # noqa: E402
-from cosim import kernel  # noqa: E402
+from cosim import step_loop_loader as loader  # noqa: E402
 from cosim.master import CosimError, Master  # noqa: E402
 from cosim.ssp import PLAIN_CONNECTIONS, System, read_ssp, write_system_ssp  # noqa: E402
 
@@ -59,7 +59,7 @@ def same_failure(a, b):
 
 def test_the_kernel_builds_here():
     """CI has gcc: the master must step in C there (a silent fallback would hide a broken kernel)."""
-    assert kernel.library() is not None, kernel.reason()
+    assert loader.library() is not None, loader.reason()
 
 
 @pytest.fixture(scope="module", params=["pythonfmu", "native"])
@@ -134,33 +134,33 @@ def test_failure_mid_run_same_error_and_partial_rows(faulty, mode, algorithm, st
 
 
 def test_without_a_compiler_the_python_loop_runs(native_fmu_dir, monkeypatch, tmp_path):
-    """No compiler: kernel.library() is None with the reason, and the master steps in Python, same numbers."""
+    """No compiler: loader.library() is None with the reason, and the master steps in Python, same numbers."""
     ref = Master(read_ssp(native_fmu_dir / "HersSystem.ssp"), H, 0.1, values=VALUES).run()
-    saved = dict(kernel._STATE)
+    saved = dict(loader._STATE)
     try:
-        kernel._STATE.clear()
+        loader._STATE.clear()
         monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
         monkeypatch.setenv("HERS_COSIM_CACHE", str(tmp_path / "cache"))
-        assert kernel.library() is None and "no-such-cc" in kernel.reason()
+        assert loader.library() is None and "no-such-cc" in loader.reason()
         m = Master(read_ssp(native_fmu_dir / "HersSystem.ssp"), H, 0.1, values=VALUES)
         same_result(m.run(), ref)
         assert m.stepper == "python"
     finally:
-        kernel._STATE.clear()
-        kernel._STATE.update(saved)
+        loader._STATE.clear()
+        loader._STATE.update(saved)
 
 
 def test_kernel_is_compiled_once_into_its_cache(monkeypatch, tmp_path):
-    saved = dict(kernel._STATE)
+    saved = dict(loader._STATE)
     try:
         monkeypatch.setenv("HERS_COSIM_CACHE", str(tmp_path / "cache"))
-        kernel._STATE.clear()
-        assert kernel.library() is not None
+        loader._STATE.clear()
+        assert loader.library() is not None
         (lib,) = (tmp_path / "cache").glob("stepper-*.so")
         stamp = lib.stat().st_mtime_ns
-        kernel._STATE.clear()
-        assert kernel.library() is not None and lib.stat().st_mtime_ns == stamp  # loaded, not rebuilt
+        loader._STATE.clear()
+        assert loader.library() is not None and lib.stat().st_mtime_ns == stamp  # loaded, not rebuilt
         assert [p.name for p in (tmp_path / "cache").iterdir()] == [lib.name]  # no temporary file left
     finally:
-        kernel._STATE.clear()
-        kernel._STATE.update(saved)
+        loader._STATE.clear()
+        loader._STATE.update(saved)

@@ -1,4 +1,4 @@
-"""The C stepping kernel (cosim/stepper.c): compiled with the host's C compiler at first use, cached, loaded.
+"""The loader of the C step loop (cosim/stepper.c): built with the host's C compiler at first use, cached, loaded.
 
 The shared library goes to ``$HERS_COSIM_CACHE`` (default ``$XDG_CACHE_HOME/hers-fmu``, else
 ``~/.cache/hers-fmu``), named by a hash of the source, the compiler's version and the platform, so a
@@ -103,7 +103,7 @@ def _build():
         except OSError as e:
             return None, f"cannot load {lib}: {e}"
         if dll.hers_sizeof_unit() != ctypes.sizeof(_Unit) or dll.hers_sizeof_plan() != ctypes.sizeof(_Plan):
-            return None, f"{lib}: structure layout differs from cosim/kernel.py"
+            return None, f"{lib}: structure layout differs from cosim/step_loop_loader.py"
         fn = dll.hers_run_steps
         fn.argtypes = [ctypes.POINTER(_Plan), ctypes.c_long, ctypes.c_long, ctypes.c_void_p]
         fn.restype = ctypes.c_long
