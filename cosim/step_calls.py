@@ -6,5 +6,5 @@ for it.
 
 __all__ = ["CALLS"]
 
-#: FMI functions of a step, indexed by the kernel's call code (the order of cosim/stepper.c's calls).
+#: FMI functions of a step, indexed by the kernel's call code (the order of cosim/step_loop.c's calls).
 CALLS = ("fmi2SetReal", "fmi2DoStep", "fmi2GetReal", "fmi2GetBoolean")

@@ -10,7 +10,7 @@ step at ``rows``; it returns ``(steps done, failure)``, where failure is None or
 t, status)`` of the first call that returned more than fmi2Warning.  Two implementations with the same
 call order and arithmetic (t_k = t0 + k h):
 
-* the C kernel (cosim/stepper.c, compiled at first use by `cosim.step_loop_loader`), which calls the FMUs'
+* the C kernel (cosim/step_loop.c, compiled at first use by `cosim.step_loop_loader`), which calls the FMUs'
   functions through the pointers fmpy loaded, without returning to Python between steps;
 * the Python loop below, the reference and the fallback when no C compiler is available
   (``HERS_COSIM_KERNEL=0`` forces it).

@@ -1,4 +1,4 @@
-"""The loader of the C step loop (cosim/stepper.c): built with the host's C compiler at first use, cached, loaded.
+"""The loader of the C step loop (cosim/step_loop.c): built with the host's C compiler at first use, cached, loaded.
 
 The shared library goes to ``$HERS_COSIM_CACHE`` (default ``$XDG_CACHE_HOME/hers-fmu``, else
 ``~/.cache/hers-fmu``), named by a hash of the source, the compiler's version and the platform, so a
@@ -21,7 +21,7 @@ from .step_calls import CALLS
 
 __all__ = ["library", "reason", "plan", "SOURCE", "cache_dir"]
 
-SOURCE = Path(__file__).with_name("stepper.c")
+SOURCE = Path(__file__).with_name("step_loop.c")
 FLAGS = ["-std=c99", "-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-fast-math"]
 _STATE = {}
 _D = ctypes.sizeof(ctypes.c_double)
@@ -79,7 +79,7 @@ def _build():
     key = hashlib.sha256(SOURCE.read_bytes() + version.encode() + " ".join(FLAGS).encode()
                          + f"{platform.machine()} {sys.maxsize}".encode()).hexdigest()[:16]
     for folder in (cache_dir(), Path(tempfile.gettempdir()) / f"hers-fmu-{os.getuid()}"):
-        lib = folder / f"stepper-{key}.so"
+        lib = folder / f"step_loop-{key}.so"
         try:
             folder.mkdir(mode=0o700, parents=True, exist_ok=True)
             st = folder.stat()
@@ -89,7 +89,7 @@ def _build():
             continue  # someone else's, or writable by others: never load a library from there
         if not lib.exists():
             try:
-                fd, tmp = tempfile.mkstemp(dir=folder, prefix=".stepper-", suffix=".so")
+                fd, tmp = tempfile.mkstemp(dir=folder, prefix=".step_loop-", suffix=".so")
                 os.close(fd)
             except OSError:
                 continue  # not writable: the next folder

@@ -156,7 +156,7 @@ def test_kernel_is_compiled_once_into_its_cache(monkeypatch, tmp_path):
         monkeypatch.setenv("HERS_COSIM_CACHE", str(tmp_path / "cache"))
         loader._STATE.clear()
         assert loader.library() is not None
-        (lib,) = (tmp_path / "cache").glob("stepper-*.so")
+        (lib,) = (tmp_path / "cache").glob("step_loop-*.so")
         stamp = lib.stat().st_mtime_ns
         loader._STATE.clear()
         assert loader.library() is not None and lib.stat().st_mtime_ns == stamp  # loaded, not rebuilt
