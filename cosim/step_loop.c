@@ -3,7 +3,7 @@
  * Built by cosim/step_loop_loader.py with the host's C compiler at first use and cached; loaded with
  * ctypes.  It calls each FMU's fmi2SetReal, fmi2DoStep, fmi2GetReal and fmi2GetBoolean through the
  * function pointers fmpy loaded, in exactly the order of the Python loop of cosim/step_loop.py (the reference;
- * tests/cosim/test_stepper.py checks the two bit for bit):
+ * tests/cosim/test_step_loop.py checks the two bit for bit):
  *
  *   for k in [k0, k1):  t = t0 + k h
  *       tables: copy row k of the table into the pool

@@ -15,7 +15,7 @@ call order and arithmetic (t_k = t0 + k h):
 * the Python loop below, the reference and the fallback when no C compiler is available
   (``HERS_COSIM_KERNEL=0`` forces it).
 
-tests/cosim/test_stepper.py checks that both give the same rows bit for bit, and the same partial
+tests/cosim/test_step_loop.py checks that both give the same rows bit for bit, and the same partial
 result when an FMU fails mid-run.
 """
 import ctypes

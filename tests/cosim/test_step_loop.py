@@ -1,4 +1,4 @@
-"""The C stepping kernel and the Python step loop of the master (cosim.step_loop) give the same runs, bit for bit.
+"""The C step loop and the Python step loop of the master (cosim.step_loop) give the same runs, bit for bit.
 
 Both builds (pythonfmu and native), both algorithms, every output or a subset (several record runs),
 in memory and streamed through a small block buffer (flushes between kernel calls), with table inputs,
