@@ -11,7 +11,7 @@
 
 ``--native`` runs the native C FMUs of `python build_fmu.py --native` (fmus/native/, the same
 components and connections) instead of the pythonfmu build: the same numbers, faster
-(cosim.builds).  A sweep row records the folder it ran on, and ``run --from-sweep`` re-runs it there.
+(cosim.build_choice).  A sweep row records the folder it ran on, and ``run --from-sweep`` re-runs it there.
 
 Exit codes: 0 done; 1 a run failed mid-way (its partial CSV is written), a
 sweep has failed rows (each holds its error) or was interrupted, or a row
@@ -98,7 +98,7 @@ def main(argv=None):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", CouplingWarning)  # _note prints it, once per command
             if getattr(args, "native", False) and getattr(args, "from_sweep", None) is None:
-                from .builds import fmu_dir_of
+                from .build_choice import fmu_dir_of
                 args.fmus = fmu_dir_of(args.fmus, native=True)  # the one place --native becomes a folder
             return _COMMANDS[args.command](args)
     except CosimError as e:
@@ -182,7 +182,7 @@ def _run_from_sweep(args):
 
 def _row_build(table, row, args):
     """The build a sweep row ran on (its fmu_dir column); the row's own folder is re-used unless --fmus is given."""
-    from .builds import build_of, native_dir
+    from .build_choice import build_of, native_dir
     from .sweep import find_row, read_table
     if args.fmus is not None:
         if args.native:

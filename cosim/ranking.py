@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .builds import build_of
+from .build_choice import build_of
 from .errors import CosimInputError
 from .master import FmuCache
 from .run import run_variant

@@ -7,12 +7,12 @@ from cosim.cli import main
 
 @pytest.fixture(scope="session")
 def native_as_project_build(native_fmu_dir):
-    """`--native` takes the FMUs from cosim.builds.NATIVE_DIR: point it at this session's native build."""
-    from cosim import builds
-    saved = builds.NATIVE_DIR
-    builds.NATIVE_DIR = native_fmu_dir
+    """`--native` takes the FMUs from cosim.build_choice.NATIVE_DIR: point it at this session's native build."""
+    from cosim import build_choice
+    saved = build_choice.NATIVE_DIR
+    build_choice.NATIVE_DIR = native_fmu_dir
     yield native_fmu_dir
-    builds.NATIVE_DIR = saved
+    build_choice.NATIVE_DIR = saved
 
 
 def _reproduce(folder, *options):

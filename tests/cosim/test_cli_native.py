@@ -1,12 +1,12 @@
 """`--native`: run, compare, sweep, reproduce and benchmark on the native C FMUs, with the same numbers.
 
-`--native` resolves to one folder (cosim.builds.NATIVE_DIR, pointed here at this session's native
+`--native` resolves to one folder (cosim.build_choice.NATIVE_DIR, pointed here at this session's native
 build); a sweep row records it, so `run --from-sweep` re-runs the row on the build it ran on.
 """
 import numpy as np
 import pytest
 
-from cosim import builds
+from cosim import build_choice
 from cosim.cli import main
 from cosim.results import read_csv
 from cosim.sweep import read_table
@@ -41,7 +41,7 @@ def test_compare_native(native_as_project_build, tmp_path, capsys):
 
 
 def test_native_not_built_names_the_build_command(monkeypatch, tmp_path, capsys):
-    monkeypatch.setattr(builds, "NATIVE_DIR", tmp_path / "native")
+    monkeypatch.setattr(build_choice, "NATIVE_DIR", tmp_path / "native")
     sc = short_scenario(tmp_path)
     for argv in (["run", str(sc), "--native"], ["compare", str(sc), "--native"], ["reproduce", "--native"],
                  ["benchmark", "--native", "--quick"],
