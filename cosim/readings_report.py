@@ -1,10 +1,10 @@
 """The "Readings of the paper" section of docs/reproduction.md: its table, its figure and its closing paragraph.
 
-The numbers come from `cosim.readings`; this module only draws and writes them.
+The numbers come from `cosim.paper_readings`; this module only draws and writes them.
 """
 import numpy as np
 
-from .readings import (C_MAX, C_MIN_SWEEP, COLUMNS, FIG13, FIG14, TOL13, TOL14, ideal, linear)
+from .paper_readings import (C_MAX, C_MIN_SWEEP, COLUMNS, FIG13, FIG14, TOL13, TOL14, ideal, linear)
 
 __all__ = ["figure", "section"]
 

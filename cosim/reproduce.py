@@ -5,7 +5,7 @@ hand.  Each row names its baseline: the paper's "without control" is
 ambiguous, so the open-circuit HESA (I = 0), the fixed loads 3 A and 5 A and
 a conventional linear damper are all reported.  No parameter is tuned to
 hit a number.  The last section tests each plausible reading of the paper
-against its figures (cosim/readings.py, cosim/readings_report.py).
+against its figures (cosim/paper_readings.py, cosim/readings_report.py).
 """
 import time as _time
 from pathlib import Path
@@ -14,7 +14,7 @@ import numpy as np
 
 from . import readings_report
 from .master import FmuCache, replay
-from .readings import QUICK_RANDOM, Runner, identify_eq37, md_start, readings
+from .paper_readings import QUICK_RANDOM, Runner, identify_eq37, md_start, readings
 from .results import write_json
 from .run import run_variant
 from .scenario import load_scenario
@@ -363,7 +363,7 @@ def _npc_share(rep, bump, rnd):
 
 
 def _readings(rep, run, plt, quick, base, tick):
-    """The readings of the paper: table, figure and closing paragraph (cosim/readings.py)."""
+    """The readings of the paper: table, figure and closing paragraph (cosim/paper_readings.py)."""
     rows, data = readings(run, quick, base, tick)
     rep.data["readings"] = data
     readings_report.figure(rep.fig / "readings.png", plt, data, run, base["fig9_freqs"], quick)

@@ -1,4 +1,4 @@
-"""The readings of the paper (cosim/readings.py): the algebra, and the committed report's table.
+"""The readings of the paper (cosim/paper_readings.py): the algebra, and the committed report's table.
 
 The --quick report is recomputed once per test session by tests/cosim/test_cli.py::test_cli_reproduce_quick, which
 compares every cell that --quick does not change (the bump, the algebra, the fits on the bump) with the committed
@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cosim.readings import COLUMNS, EQ37, car_matrix, fit, identify_eq37, matches_eq38, roots_text
+from cosim.paper_readings import COLUMNS, EQ37, car_matrix, fit, identify_eq37, matches_eq38, roots_text
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 REPORT = ROOT / "docs" / "reproduction.md"
