@@ -5,14 +5,14 @@ hand.  Each row names its baseline: the paper's "without control" is
 ambiguous, so the open-circuit HESA (I = 0), the fixed loads 3 A and 5 A and
 a conventional linear damper are all reported.  No parameter is tuned to
 hit a number.  The last section tests each plausible reading of the paper
-against its figures (cosim/paper_readings.py, cosim/readings_report.py).
+against its figures (cosim/paper_readings.py, cosim/paper_readings_report.py).
 """
 import time as _time
 from pathlib import Path
 
 import numpy as np
 
-from . import readings_report
+from . import paper_readings_report
 from .master import FmuCache, replay
 from .paper_readings import QUICK_RANDOM, Runner, identify_eq37, md_start, readings
 from .results import write_json
@@ -366,9 +366,9 @@ def _readings(rep, run, plt, quick, base, tick):
     """The readings of the paper: table, figure and closing paragraph (cosim/paper_readings.py)."""
     rows, data = readings(run, quick, base, tick)
     rep.data["readings"] = data
-    readings_report.figure(rep.fig / "readings.png", plt, data, run, base["fig9_freqs"], quick)
+    paper_readings_report.figure(rep.fig / "readings.png", plt, data, run, base["fig9_freqs"], quick)
     rep.sections.append(("Readings of the paper", None,
-                         "\n".join(readings_report.section(rows, data, run, quick, "readings.png"))))
+                         "\n".join(paper_readings_report.section(rows, data, run, quick, "readings.png"))))
 
 
 def _road_convention(r):
