@@ -87,7 +87,7 @@ def test_cli_reproduce_quick(reproduction_quick):
     assert rows and all(ln.rstrip(" |").split("|")[-1].strip() for ln in rows)
     # the readings: what --quick does not change is the committed report, to the printed digits
     assert (tmp_path / "figures" / "readings.png").exists()
-    from tests.cosim.test_readings import assert_matches_committed
+    from tests.cosim.test_paper_readings import assert_matches_committed
     assert_matches_committed(text)
 
 
