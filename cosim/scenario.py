@@ -45,8 +45,8 @@ else:  # pragma: no cover
     import tomli as tomllib
 
 from .contract import enum_values
-from .errors import MissingFileError, ScenarioError
-from .scenario_checks import (PROJECT_FMUS, SCENARIO_KEYS, SECTIONS, TABLES, Models, Problems, find_system,
+from .errors import MissingFileError, Problems, ScenarioError
+from .scenario_checks import (PROJECT_FMUS, SCENARIO_KEYS, SECTIONS, TABLES, Models, find_system,
                               system_candidates, validate_controllers, validate_coupling, validate_outputs,
                               validate_scenario, validate_system, validate_values)
 
@@ -140,8 +140,6 @@ def load_scenario(path, fmu_dir=None, overrides=None):
     table = {k: v for k, v in raw.items() if k in TABLES and isinstance(v, dict)}
     sc = validate_scenario(table.get("scenario", {}), p)
     system_path, system = find_system(path, sc.get("system"), fmu_dir, p)
-    if system is None:
-        raise MissingFileError(f"{path}: {p.items[-1][1]}")
     components, swapped = validate_system(path, table.get("system", {}), system, p)
     mds = Models(path, components, swapped, p)
     values = validate_values(table, components, mds, p)

@@ -1,7 +1,8 @@
-"""The validators of a scenario file: one per TOML table, each adding its problems to a shared list.
+"""The validators of a scenario file: one per TOML table, each adding its problems to one `Problems`.
 
 `cosim.scenario.load_scenario` drives them, so that a file with several
-problems reports them all at once, each with its key and what is allowed.
+problems reports them all at once, each with its key and what is allowed
+(`cosim.errors.Problems`, which sweep files share).
 """
 import math
 from pathlib import Path
@@ -33,28 +34,6 @@ DEFAULT_SYSTEM = "HersSystem.ssp"
 
 def _err(path, key, msg):
     return ScenarioError.of(path, [(key, msg)])
-
-
-class Problems:
-    """The problems found in one scenario file, as (key, message) pairs, raised together."""
-
-    def __init__(self, path):
-        self.path, self.items = path, []
-
-    def add(self, key, msg):
-        self.items.append((key, msg))
-
-    def check(self, fn, *args):
-        """Call fn; a ScenarioError it raises becomes problems here.  Returns (ok, value)."""
-        try:
-            return True, fn(*args)
-        except ScenarioError as e:
-            self.items += e.problems or [("", str(e))]
-            return False, None
-
-    def raise_if_any(self):
-        if self.items:
-            raise ScenarioError.of(self.path, self.items)
 
 
 def _is(value, want):
@@ -122,7 +101,7 @@ def system_candidates(scenario, system=None, fmu_dir=None):
 
 
 def find_system(path, system, fmu_dir, p):
-    """(path, System) of the first candidate that exists; (None, None) and a problem if none does."""
+    """(path, System) of the first candidate that exists; if none does, every problem so far is raised."""
     from .ssp import read_ssp
     candidates = system_candidates(path, system, fmu_dir)
     for candidate, _ in candidates:
@@ -134,11 +113,9 @@ def find_system(path, system, fmu_dir, p):
                 p.raise_if_any()
     looked = ", ".join(f"{c} ({why})" for c, why in candidates)
     hint = "run `python build_fmu.py`" + (" or pass --fmus DIR" if fmu_dir is None else "")
-    p.add("scenario.system", f"system file {Path(system).name if system else DEFAULT_SYSTEM} not found; looked in "
-                             f"{looked}; {hint}")
-    if len(p.items) > 1:
-        p.raise_if_any()
-    return None, None
+    p.missing("scenario.system", f"system file {Path(system).name if system else DEFAULT_SYSTEM} not found; "
+                                 f"looked in {looked}; {hint}")
+    p.raise_if_any()  # nothing past it can be checked without the system
 
 
 def validate_system(path, table, system, p):

@@ -9,16 +9,12 @@ from pathlib import Path
 
 from hers_fmu.constants import ISO_8608_GQ
 
-from ..errors import ScenarioError
+from ..errors import SweepError
 
 __all__ = ["Sweep", "Case", "SweepError", "ROAD_CLASSES", "overrides_of"]
 
 #: ISO 8608 road class letter -> G_q(n0) [m^3] (defined once, in hers_fmu.constants).
 ROAD_CLASSES = ISO_8608_GQ
-
-
-class SweepError(ScenarioError):
-    """A sweep file is invalid; the message names the file and the key."""
 
 
 @dataclass

@@ -3,13 +3,19 @@
 Every fixed value, every grid value and the bounds and choices of every
 distribution are checked against the base scenario (`load_scenario` with that
 value), so that a run can fail only for a reason found at run time.
+
+Every problem of a file is reported at once, as for a scenario file: each
+validator adds its problems to one `cosim.errors.Problems` and goes on with
+what is left, and `load_sweep` raises them together (one SweepError, one line).
+Only a sweep whose base scenario or swept controllers cannot be taken stops
+there, with the problems found so far.
 """
 import hashlib
 import math
 from pathlib import Path
 
 from ..contract import ContractError
-from ..errors import MissingFileError
+from ..errors import Problems
 from ..scenario import SECTIONS, ScenarioError, load_scenario, read_toml
 from .spec import ROAD_CLASSES, Case, Sweep, SweepError, overrides_of
 
@@ -32,10 +38,6 @@ PLOT_KEYS = {"x": str, "facet": str, "metrics": list}
 RANGE_KEYS = ("from", "to", "num", "scale", "values")
 
 
-def _err(path, key, msg):
-    return SweepError(f"{path}: {key}: {msg}")
-
-
 def load_sweep(path, fmu_dir=None, set_values=None):
     """Read and check a sweep file (format: the `cosim.sweep` package docstring).
 
@@ -45,41 +47,48 @@ def load_sweep(path, fmu_dir=None, set_values=None):
     Raises
     ------
     SweepError
-        Unknown key, wrong type or a value the scenario rejects (one line naming the file and key).
+        Unknown keys, wrong types, values the scenario rejects: all of them, each with its key, the
+        value and what is allowed, on one line that names the file (``problems``: the (key, message)
+        pairs).
     FileNotFoundError
-        The sweep file, the base scenario or the FMUs are missing.
+        The sweep file is missing, or a scenario file or the FMUs are (and nothing else is wrong).
     """
     path = Path(path)
-    raw = read_toml(path, "sweep", SweepError)
-    _check_tables(path, raw)
+    p = Problems(path, SweepError)
+    raw = _check_tables(p, read_toml(path, "sweep", SweepError))
     if set_values:
         given = _flatten(raw.setdefault("set", {}))
         for key, value in set_values.items():
             if key in given:
-                raise _err(path, f"set.{key}", "is set by the file already")
-            raw["set"][key] = value
-    sw = _check_sweep_table(path, raw.get("sweep", {}))
-    base, sc = _base_scenario(path, sw, fmu_dir)
-    controllers = _check_controllers(path, sw, sc, base)
-    seeds = _check_seeds(path, sw, sc, base, fmu_dir)
-    ctx = _Context(path, base, fmu_dir, controllers, sc)
+                p.add(f"set.{key}", f"is set by the file already (to {given[key]!r}; given: {value!r})")
+            else:
+                raw["set"][key] = value
+    sw = _check_sweep_table(p, raw.get("sweep", {}))
+    base, sc = _base_scenario(p, sw, fmu_dir)
+    controllers = _check_controllers(p, sw, sc, base)
+    seeds = _check_seeds(p, sw, sc, base, fmu_dir)
+    ctx = _Context(p, base, fmu_dir, controllers, sc)
     fixed, grid, rand = _varied_keys(ctx, raw)
     skip = _pop_skips(ctx, grid, rand)
     cases = _check_cases(ctx, raw.get("scenarios", {}), sc, fixed, grid, rand, seeds)
-    for key, value in list(fixed.items()):  # each in the context of all the others
-        fixed[key] = ctx.value(f"set.{key}", key, value, fixed)
-    for key, spec in grid.items():
+    params = list(grid) + [k for k in rand if k not in grid]
+    _check_fixed(ctx, fixed, "set.{}", fixed)
+    for key, spec in list(grid.items()):
         grid[key] = _check_grid_entry(ctx, key, spec, fixed)
-    _check_samples(path, sw, rand)
-    for key, spec in rand.items():
+        if not grid[key]:
+            del grid[key]  # nothing of it is left to check on the further scenarios
+    _check_samples(p, sw, rand)
+    for key, spec in list(rand.items()):
         rand[key] = _check_random_entry(ctx, key, spec, fixed)
+        if rand[key] is None:
+            del rand[key]
     for case, cctx in cases:  # the shared values, again on each further scenario that takes them
         _check_case_values(cctx, case, fixed, grid, rand)
-    params = list(grid) + [k for k in rand if k not in grid]
-    plot = _check_plot_table(path, raw.get("plot", {}), params + ["case"] * bool(cases))
+    plot = _check_plot_table(p, raw.get("plot", {}), params + ["case"] * bool(cases))
     name = sw.get("name", path.stem)
     if not name or any(c in name for c in "/\\") or name.startswith("."):
-        raise _err(path, "sweep.name", f"must be a plain file name but was {name!r}")
+        p.add("sweep.name", f"must be a plain file name but was {name!r}")
+    p.raise_if_any()
     return Sweep(path=path, name=name, description=sw.get("description", ""), scenario=base,
                  controllers=list(controllers), seeds=list(seeds), fixed=fixed, grid=grid, random=rand,
                  samples=sw.get("samples") or 0, sampling_seed=sw.get("sampling_seed", 0), plot=plot,
@@ -90,26 +99,38 @@ def load_sweep(path, fmu_dir=None, set_values=None):
 
 
 class _Context:
-    """What every value check needs: the files, the base scenario and the swept controllers."""
+    """What every value check needs: the problems, the files, the base scenario and the swept controllers."""
 
-    def __init__(self, path, base, fmu_dir, controllers, sc):
-        self.path, self.base, self.fmu_dir, self.controllers, self.sc = path, base, fmu_dir, controllers, sc
+    def __init__(self, p, base, fmu_dir, controllers, sc):
+        self.p, self.path, self.base, self.fmu_dir, self.controllers, self.sc = p, p.path, base, fmu_dir, controllers, sc
 
-    def value(self, where, key, value, fixed):
-        """Validate one value by loading the base scenario with it; return it (floats as float)."""
-        path = self.path
+    def value(self, where, key, value, fixed, later=()):
+        """Check one value by loading the base scenario with it and `fixed`.
+
+        Returns (True, the value as the run takes it: floats as float), or (False, None) and a problem at
+        `where`.  What the scenario finds wrong with a key of `later` (fixed values checked after this
+        one) is left to that key's own check, so that one bad value is reported once.
+        """
+        p = self.p
         if key == "road.class" and value not in ROAD_CLASSES:
-            raise _err(path, where, f"must be one of {', '.join(ROAD_CLASSES)} (ISO 8608) but was {value!r}")
+            p.add(where, f"must be one of {', '.join(ROAD_CLASSES)} (ISO 8608) but was {value!r}")
+            return False, None
         if isinstance(value, (dict, list)):
-            raise _err(path, where, f"must be a number, string or boolean but was {value!r}")
+            p.add(where, f"must be a number, string or boolean but was {value!r}")
+            return False, None
         assign = dict(fixed)
         assign[key] = value
         try:
             sc = load_scenario(self.base, fmu_dir=self.fmu_dir, overrides=overrides_of(assign))
         except ScenarioError as e:
+            later = {_scenario_key(k) for k in later}
+            own = [(k, m) for k, m in e.problems if k not in later]
+            if e.problems and not own:
+                return True, value  # every problem is a later value's, reported by its own check
             msg, prefix = str(e), f"{self.base}: "
-            raise _err(path, where, f"{value!r} is rejected by the scenario: "
-                                    f"{msg[len(prefix):] if msg.startswith(prefix) else msg}") from None
+            msg = "; ".join(f"{k}: {m}" for k, m in own) if own else msg[len(prefix):] if msg.startswith(prefix) else msg
+            p.add(where, f"{value!r} is rejected by the scenario: {msg}")
+            return False, None
         # a Real given as an integer (v0 = 10) is the float the run uses, so 10 and 10.0 are one run
         parts = key.split(".")
         if parts[0] in SECTIONS and parts[1] != "class":
@@ -121,83 +142,122 @@ class _Context:
         else:
             checked = getattr(sc, parts[1], None)
         if isinstance(checked, float) and _is_num(value):
-            return float(value)
-        return value
+            return True, float(value)
+        return True, value
+
+
+def _scenario_key(key):
+    """The key of the scenario that a sweep key sets (road.class sets road.Gq)."""
+    return "road.Gq" if key == "road.class" else key
 
 
 def _is_num(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
-def _check_tables(path, raw):
+def _an(want):
+    return f"a{'n' if want is int else ''} {'table' if want is dict else want.__name__}"
+
+
+def _typed(p, where, table, types):
+    """The entries of `table` that are keys of `types` with a value of that type; a problem for each other."""
+    out = {}
+    for key, value in table.items():
+        if key not in types:
+            p.add(f"{where}.{key}", f"unknown key; allowed: {', '.join(sorted(types))}")
+        elif not isinstance(value, types[key]) or isinstance(value, bool):
+            p.add(f"{where}.{key}", f"must be {_an(types[key])} but was {value!r}")
+        else:
+            out[key] = value
+    return out
+
+
+def _check_tables(p, raw):
+    out = {}
     for key, value in raw.items():
         if key not in TABLES:
-            raise _err(path, key, f"unknown table; allowed: {', '.join(sorted(TABLES))}")
-        if not isinstance(value, dict):
-            raise _err(path, key, f"must be a table but was {value!r}")
+            p.add(key, f"unknown table; allowed: {', '.join(sorted(TABLES))}")
+        elif not isinstance(value, dict):
+            p.add(key, f"must be a table but was {value!r}")
+        else:
+            out[key] = value
+    return out
 
 
-def _check_sweep_table(path, sw):
-    for key, value in sw.items():
-        if key not in SWEEP_KEYS:
-            raise _err(path, f"sweep.{key}", f"unknown key; allowed: {', '.join(sorted(SWEEP_KEYS))}")
-        want = SWEEP_KEYS[key]
-        if not isinstance(value, want) or isinstance(value, bool):
-            raise _err(path, f"sweep.{key}", f"must be a{'n' if want is int else ''} {want.__name__} but was {value!r}")
+def _check_sweep_table(p, sw):
+    out = _typed(p, "sweep", sw, SWEEP_KEYS)
     if "scenario" not in sw:
-        raise _err(path, "sweep.scenario", "is required (the base scenario file, relative to this file)")
-    return sw
+        p.add("sweep.scenario", "is required (the base scenario file, relative to this file)")
+    return out
 
 
-def _base_scenario(path, sw, fmu_dir):
-    base = (path.parent / sw["scenario"]).resolve()
+def _base_scenario(p, sw, fmu_dir):
+    """(path, Scenario) of the base scenario; without one nothing more can be checked, so it raises."""
+    if "scenario" not in sw:
+        p.raise_if_any()
+    base = (p.path.parent / sw["scenario"]).resolve()
     if not base.exists():
-        raise MissingFileError(f"{path}: sweep.scenario: scenario file {base} does not exist")
-    try:
-        return base, load_scenario(base, fmu_dir=fmu_dir)
-    except ScenarioError as e:
-        raise _err(path, "sweep.scenario", str(e)) from None
+        p.missing("sweep.scenario", f"scenario file {base} does not exist")
+    else:
+        try:
+            return base, load_scenario(base, fmu_dir=fmu_dir)
+        except ScenarioError as e:
+            p.add("sweep.scenario", str(e))
+        except FileNotFoundError as e:  # its system or FMUs
+            p.missing("sweep.scenario", str(e))
+    p.raise_if_any()
 
 
-def _check_controllers(path, sw, sc, base):
+def _check_controllers(p, sw, sc, base):
+    """The swept controllers that the base scenario defines; without any, it raises."""
     controllers = sw.get("controllers", list(sc.compare) or list(sc.controllers))
     if not controllers:
-        raise _err(path, "sweep.controllers", f"no controller variant: {base} has no [controllers.*] table")
+        p.add("sweep.controllers", f"no controller variant: {base} has no [controllers.*] table")
+    good = []
     for c in controllers:
         if not isinstance(c, str) or c not in sc.controllers:
-            raise _err(path, "sweep.controllers", f"{c!r} is not a [controllers.*] table of {base.name}; "
-                                                  f"defined: {', '.join(sc.controllers)}")
-    if len(set(controllers)) != len(controllers):
-        raise _err(path, "sweep.controllers", f"lists a controller twice: {controllers!r}")
-    for c in controllers:  # a law without its measured signal is refused here, not in every row
+            p.add("sweep.controllers", f"{c!r} is not a [controllers.*] table of {base.name}; "
+                                       f"defined: {', '.join(sc.controllers)}")
+        elif c not in good:
+            good.append(c)
+    if len(set(map(repr, controllers))) != len(controllers):
+        p.add("sweep.controllers", f"lists a controller twice: {controllers!r}")
+    for c in good:  # a law without its measured signal is refused here, not in every row
         try:
             sc.check_variant(c)
         except ContractError as e:
-            raise _err(path, "sweep.controllers", f"{c!r}: {e}") from None
-    return controllers
+            p.add("sweep.controllers", f"{c!r}: {e}")
+    if not good:
+        p.raise_if_any()
+    return good
 
 
-def _check_seeds(path, sw, sc, base, fmu_dir, table="sweep"):
+def _check_seeds(p, sw, sc, base, fmu_dir, table="sweep"):
+    """The road seeds of [sweep] or of a [scenarios.NAME] table; [] when they cannot be told."""
     if "seeds" in sw:
         if "realisations" in sw or "first_seed" in sw:
-            raise _err(path, f"{table}.seeds", "give either seeds or realisations / first_seed, not both")
+            p.add(f"{table}.seeds", "give either seeds or realisations / first_seed, not both")
         seeds = sw["seeds"]
         if not seeds or not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds):
-            raise _err(path, f"{table}.seeds", f"must be a non-empty list of integers but was {seeds!r}")
+            p.add(f"{table}.seeds", f"must be a non-empty list of integers but was {seeds!r}")
+            return []
         if len(set(seeds)) != len(seeds):
-            raise _err(path, f"{table}.seeds", f"lists a seed twice: {seeds!r}")
+            p.add(f"{table}.seeds", f"lists a seed twice: {seeds!r}")
+        tried = seeds
     else:
         n = sw.get("realisations", 1)
         if n < 1:
-            raise _err(path, f"{table}.realisations", f"must be >= 1 but was {n!r}")
+            p.add(f"{table}.realisations", f"must be >= 1 but was {n!r}")
+            return []
         first = sw.get("first_seed", int(sc.raw.get("road", {}).get("seed", 1)))
         seeds = list(range(first, first + n))
-    for s in (seeds[0], seeds[-1]) if "seeds" not in sw else seeds:
+        tried = (seeds[0], seeds[-1])
+    for s in tried:
         try:
             load_scenario(base, fmu_dir=fmu_dir, overrides={"road": {"seed": s}})
         except ScenarioError as e:
-            raise _err(path, f"{table}.seeds" if "seeds" in sw else f"{table}.first_seed",
-                       f"seed {s!r} is rejected by the scenario: {e}") from None
+            p.add(f"{table}.seeds" if "seeds" in sw else f"{table}.first_seed",
+                  f"seed {s!r} is rejected by the scenario: {e}")
     return seeds
 
 
@@ -214,105 +274,139 @@ def _flatten(table, leaf=lambda v: not isinstance(v, dict), prefix=""):
 
 
 def _varied_keys(ctx, raw):
-    """The [set], [grid] and [random] tables flattened to "section.key", each key checked and given once."""
-    path = ctx.path
+    """The [set], [grid] and [random] tables flattened to "section.key", each key checked and given once.
+
+    A key at fault is a problem and is left out of its table.
+    """
+    p = ctx.p
     fixed = _flatten(raw.get("set", {}))
     grid = _flatten(raw.get("grid", {}), leaf=lambda v: not isinstance(v, dict) or "from" in v or "values" in v)
     rand = _flatten(raw.get("random", {}), leaf=lambda v: not isinstance(v, dict) or "dist" in v)
     seen = {}
     for table, items in (("set", fixed), ("grid", grid), ("random", rand)):
-        for key in items:
+        for key in list(items):
             where = f"{table}.{key}"
-            _check_key(path, where, key, ctx.controllers)
             if key in seen:
-                raise _err(path, where, f"is also given in [{seen[key]}]")
-            seen[key] = table
-            _check_not_own(ctx, where, key)
+                p.add(where, f"is also given in [{seen[key]}]")
+                del items[key]
+            elif not (_check_key(p, where, key, ctx.controllers) and _check_not_own(ctx, where, key)):
+                seen[key] = table
+                del items[key]
+            else:
+                seen[key] = table
     if "road.class" in seen and "road.Gq" in seen:
-        raise _err(path, f"{seen['road.Gq']}.road.Gq", "road.class sets road.Gq; give one of them")
+        p.add(f"{seen['road.Gq']}.road.Gq", "road.class sets road.Gq; give one of them")
+        for items in (fixed, grid, rand):
+            items.pop("road.Gq", None)
     return fixed, grid, rand
 
 
 def _check_not_own(ctx, where, key):
-    """A controller.KEY value loses to a swept variant's own [controllers.NAME] KEY: refuse it."""
+    """A controller.KEY value loses to a swept variant's own [controllers.NAME] KEY: refuse it (False)."""
     parts = key.split(".")
     if parts[0] == "controller":
         own = [c for c in ctx.controllers if parts[1] in ctx.sc.raw.get("controllers", {}).get(c, {})]
         if own:
-            raise _err(ctx.path, where, f"[controllers.{own[0]}] of {ctx.base.name} sets {parts[1]} "
-                                        f"itself and wins; vary controllers.{own[0]}.{parts[1]}")
+            ctx.p.add(where, f"[controllers.{own[0]}] of {ctx.base.name} sets {parts[1]} "
+                             f"itself and wins; vary controllers.{own[0]}.{parts[1]}")
+            return False
+    return True
 
 
 def _pop_skips(ctx, grid, rand):
     """{key: frozenset(controllers)} of the grid / random entries' ``skip`` lists (removed from the entries)."""
-    skip = {}
+    p, skip = ctx.p, {}
     for table, items in (("grid", grid), ("random", rand)):
         for key, spec in items.items():
             if not isinstance(spec, dict) or "skip" not in spec:
                 continue
             spec = dict(spec)
             names = spec.pop("skip")
-            where = f"{table}.{key}.skip"
-            if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
-                raise _err(ctx.path, where, f"must be a non-empty list of controller names but was {names!r}")
-            for n in names:
-                if n not in ctx.controllers:
-                    raise _err(ctx.path, where, f"{n!r} is not a swept controller; swept: {', '.join(ctx.controllers)}")
-            if key.split(".")[0] == "controllers":
-                raise _err(ctx.path, where, "a controllers.NAME.* parameter applies to NAME only already")
             if table == "grid" and set(spec) == {"values"}:
                 spec = spec["values"]
             items[key] = spec
-            skip[key] = frozenset(names)
+            where, n0 = f"{table}.{key}.skip", len(p)
+            if not isinstance(names, list) or not names or not all(isinstance(x, str) for x in names):
+                p.add(where, f"must be a non-empty list of controller names but was {names!r}")
+                continue
+            for name in names:
+                if name not in ctx.controllers:
+                    p.add(where, f"{name!r} is not a swept controller; swept: {', '.join(ctx.controllers)}")
+            if key.split(".")[0] == "controllers":
+                p.add(where, "a controllers.NAME.* parameter applies to NAME only already")
+            if len(p) == n0:
+                skip[key] = frozenset(names)
     return skip
 
 
 def _check_cases(ctx, table, base_sc, fixed, grid, rand, seeds):
-    """The [scenarios.NAME] tables: [(Case, its _Context)], each scenario loaded and checked."""
-    path = ctx.path
+    """The [scenarios.NAME] tables: [(Case, its _Context)], each scenario loaded and checked.
+
+    A table at fault is a problem and is left out.
+    """
+    p, path = ctx.p, ctx.path
     out = []
     varied = list(fixed) + list(grid) + list(rand)
-    for name, spec in table.items():
-        where = f"scenarios.{name}"
-        if not isinstance(spec, dict):
-            raise _err(path, where, f"must be a table but was {spec!r}")
+    for name, given in table.items():
+        where, n0 = f"scenarios.{name}", len(p)
+        if not isinstance(given, dict):
+            p.add(where, f"must be a table but was {given!r}")
+            continue
         if name == base_sc.name:
-            raise _err(path, where, f"{name!r} is the name of the base scenario; give this one another name")
-        for key, value in spec.items():
-            if key not in CASE_KEYS:
-                raise _err(path, f"{where}.{key}", f"unknown key; allowed: {', '.join(sorted(CASE_KEYS))}")
-            want = CASE_KEYS[key]
-            if not isinstance(value, want) or isinstance(value, bool):
-                raise _err(path, f"{where}.{key}", f"must be a{'n' if want is int else ''} "
-                                                   f"{'table' if want is dict else want.__name__} but was {value!r}")
+            p.add(where, f"{name!r} is the name of the base scenario; give this one another name")
+        spec = _typed(p, where, given, CASE_KEYS)
+        if "scenario" not in given:
+            p.add(f"{where}.scenario", "is required (a scenario file, relative to this file)")
         if "scenario" not in spec:
-            raise _err(path, f"{where}.scenario", "is required (a scenario file, relative to this file)")
+            continue
         file = (path.parent / spec["scenario"]).resolve()
         if not file.exists():
-            raise FileNotFoundError(f"{path}: {where}.scenario: scenario file {file} does not exist")
+            p.missing(f"{where}.scenario", f"scenario file {file} does not exist")
+            continue
         try:
             sc = load_scenario(file, fmu_dir=ctx.fmu_dir)
         except ScenarioError as e:
-            raise _err(path, f"{where}.scenario", str(e)) from None
+            p.add(f"{where}.scenario", str(e))
+            continue
         for c in ctx.controllers:
             if c not in sc.controllers:
-                raise _err(path, where, f"swept controller {c!r} is not a [controllers.*] table of {file.name}")
+                p.add(where, f"swept controller {c!r} is not a [controllers.*] table of {file.name}")
         skip = spec.get("skip", [])
         for k in skip:
             if k not in varied:
-                raise _err(path, f"{where}.skip", f"{k!r} is not a key of [set], [grid] or [random]")
-        cctx = _Context(path, file, ctx.fmu_dir, ctx.controllers, sc)
+                p.add(f"{where}.skip", f"{k!r} is not a key of [set], [grid] or [random]")
+        cctx = _Context(p, file, ctx.fmu_dir, ctx.controllers, sc)
         own = _flatten(spec.get("set", {}))
-        for key in own:
-            _check_key(path, f"{where}.set.{key}", key, ctx.controllers)
-            _check_not_own(cctx, f"{where}.set.{key}", key)
-            if key in varied and key not in skip:
-                raise _err(path, f"{where}.set.{key}", "is also set for every scenario; list it in skip")
+        for key in list(own):
+            at = f"{where}.set.{key}"
+            if not (_check_key(p, at, key, ctx.controllers) and _check_not_own(cctx, at, key)):
+                del own[key]
+            elif key in varied and key not in skip:
+                p.add(at, "is also set for every scenario; list it in skip")
+                del own[key]
         seeds_spec = {k: spec[k] for k in ("seeds", "realisations", "first_seed") if k in spec}
-        own_seeds = _check_seeds(path, seeds_spec, sc, file, ctx.fmu_dir, table=where) if seeds_spec else seeds
-        case = Case(name, file, list(own_seeds), own, frozenset(skip), hashlib.sha1(file.read_bytes()).hexdigest())
-        out.append((case, cctx))
+        own_seeds = _check_seeds(p, seeds_spec, sc, file, ctx.fmu_dir, table=where) if seeds_spec else seeds
+        if len(p) == n0:
+            case = Case(name, file, list(own_seeds), own, frozenset(skip), hashlib.sha1(file.read_bytes()).hexdigest())
+            out.append((case, cctx))
     return out
+
+
+def _check_fixed(ctx, values, where, fixed, then=()):
+    """Check each of `values` (a dict of fixed values, also in `fixed`) in the context of `fixed`.
+
+    Each is replaced by the value as the run takes it; one at fault is a problem and leaves `values` and
+    `fixed`, so that the checks after it do not fail on it again.  `where` formats the key's place;
+    `then` are the keys checked after these.
+    """
+    keys = list(values)
+    for i, key in enumerate(keys):
+        ok, value = ctx.value(where.format(key), key, values[key], fixed, later=keys[i + 1:] + list(then))
+        if ok:
+            values[key] = value
+        else:
+            del values[key]
+            fixed.pop(key, None)
 
 
 def _check_case_values(cctx, case, fixed, grid, rand):
@@ -320,10 +414,9 @@ def _check_case_values(cctx, case, fixed, grid, rand):
     where = f"scenarios.{case.name}"
     shared = {k: v for k, v in fixed.items() if k not in case.skip}
     base_fixed = dict(shared, **case.fixed)
-    for key, value in case.fixed.items():
-        case.fixed[key] = cctx.value(f"{where}.set.{key}", key, value, base_fixed)
-    for key, value in shared.items():
-        cctx.value(f"set.{key} ({where})", key, value, base_fixed)
+    _check_fixed(cctx, case.fixed, f"{where}.set.{{}}", dict(base_fixed), then=shared)
+    base_fixed = dict(shared, **case.fixed)
+    _check_fixed(cctx, shared, f"set.{{}} ({where})", base_fixed)
     for key, values in grid.items():
         if key not in case.skip:
             for i, v in enumerate(values):
@@ -336,63 +429,82 @@ def _check_case_values(cctx, case, fixed, grid, rand):
             cctx.value(f"random.{key} ({where})", key, v, base_fixed)
 
 
-def _check_key(path, where, key, controllers):
+def _check_key(p, where, key, controllers):
+    """True if `key` names a parameter a sweep may set; else a problem at `where`."""
     parts = key.split(".")
+    why = None
     if parts[0] == "scenario":
         if len(parts) != 2 or parts[1] not in SCENARIO_PARAMS:
-            raise _err(path, where, f"scenario parameters are {', '.join(sorted(SCENARIO_PARAMS))}")
+            why = f"scenario parameters are {', '.join(sorted(SCENARIO_PARAMS))}"
     elif parts[0] in SECTIONS:
         if len(parts) != 2:
-            raise _err(path, where, f"must be {parts[0]}.KEY")
-        if parts == ["road", "seed"]:
-            raise _err(path, where, "the road seed is set by [sweep] realisations / first_seed or seeds")
+            why = f"must be {parts[0]}.KEY"
+        elif parts == ["road", "seed"]:
+            why = "the road seed is set by [sweep] realisations / first_seed or seeds"
     elif parts[0] == "controllers":
         if len(parts) != 3:
-            raise _err(path, where, "must be controllers.NAME.KEY")
-        if parts[1] not in controllers:
-            raise _err(path, where, f"{parts[1]!r} is not a swept controller; swept: {', '.join(controllers)}")
+            why = "must be controllers.NAME.KEY"
+        elif parts[1] not in controllers:
+            why = f"{parts[1]!r} is not a swept controller; swept: {', '.join(controllers)}"
     elif parts[0] == "values":
         if len(parts) != 3:
-            raise _err(path, where, "must be values.COMPONENT.KEY")
+            why = "must be values.COMPONENT.KEY"
     else:
-        raise _err(path, where, "unknown parameter; use road.*, vehicle.*, controller.*, controllers.NAME.*, "
-                                "values.COMPONENT.*, scenario.* or road.class")
+        why = ("unknown parameter; use road.*, vehicle.*, controller.*, controllers.NAME.*, values.COMPONENT.*, "
+               "scenario.* or road.class")
+    if why is not None:
+        p.add(where, why)
+    return why is None
 
 
 def _check_grid_entry(ctx, key, spec, fixed):
-    where = f"grid.{key}"
+    """The checked values of one [grid] entry (those the scenario takes); [] if the entry is at fault."""
+    p, where = ctx.p, f"grid.{key}"
     if isinstance(spec, dict):
-        spec = _range(ctx.path, where, spec)
+        spec = _range(p, where, spec)
+        if spec is None:
+            return []
     if not isinstance(spec, list) or not spec:
-        raise _err(ctx.path, where, f"must be a non-empty list of values (or a {{from, to, num}} table) "
-                                    f"but was {spec!r}")
+        p.add(where, f"must be a non-empty list of values (or a {{from, to, num}} table) but was {spec!r}")
+        return []
     if len(set(map(repr, spec))) != len(spec):
-        raise _err(ctx.path, where, f"lists a value twice: {spec!r}")
-    return [ctx.value(f"{where}[{i}]", key, v, fixed) for i, v in enumerate(spec)]
+        p.add(where, f"lists a value twice: {spec!r}")
+    out = []
+    for i, v in enumerate(spec):
+        ok, value = ctx.value(f"{where}[{i}]", key, v, fixed)
+        if ok:
+            out.append(value)
+    return out
 
 
-def _range(path, where, spec):
-    """The values of a {from, to, num, scale} grid range (or its {values} list)."""
+def _range(p, where, spec):
+    """The values of a {from, to, num, scale} grid range (or its {values} list); None if it is at fault."""
+    n0 = len(p)
     for k in spec:
         if k not in RANGE_KEYS:
-            raise _err(path, f"{where}.{k}", "unknown key; allowed: from, to, num, scale (or values)")
+            p.add(f"{where}.{k}", "unknown key; allowed: from, to, num, scale (or values)")
     if "values" in spec:
         if len(spec) != 1:
-            raise _err(path, where, "give either values or from / to / num")
-        return spec["values"]
+            p.add(where, "give either values or from / to / num")
+        return spec["values"] if len(p) == n0 else None
     for k in ("from", "to", "num"):
         if k not in spec:
-            raise _err(path, f"{where}.{k}", "is required")
+            p.add(f"{where}.{k}", "is required")
+    if len(p) > n0:
+        return None
     a, b, n, scale = spec["from"], spec["to"], spec["num"], spec.get("scale", "linear")
     for k, v in (("from", a), ("to", b)):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise _err(path, f"{where}.{k}", f"must be a finite number but was {v!r}")
+            p.add(f"{where}.{k}", f"must be a finite number but was {v!r}")
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise _err(path, f"{where}.num", f"must be an integer >= 1 but was {n!r}")
+        p.add(f"{where}.num", f"must be an integer >= 1 but was {n!r}")
     if scale not in ("linear", "log"):
-        raise _err(path, f"{where}.scale", f"must be 'linear' or 'log' but was {scale!r}")
+        p.add(f"{where}.scale", f"must be 'linear' or 'log' but was {scale!r}")
+    if len(p) > n0:
+        return None
     if scale == "log" and not (a > 0 and b > 0):
-        raise _err(path, where, f"from and to must be > 0 for scale = 'log' but were {a!r}, {b!r}")
+        p.add(where, f"from and to must be > 0 for scale = 'log' but were {a!r}, {b!r}")
+        return None
     if n == 1:
         return [float(a)]
     if scale == "log":
@@ -404,58 +516,62 @@ def _range(path, where, spec):
     return vals
 
 
-def _check_samples(path, sw, rand):
+def _check_samples(p, sw, rand):
     samples = sw.get("samples")
     if rand:
         if samples is None or samples < 1:
-            raise _err(path, "sweep.samples", f"must be an integer >= 1 with a [random] table but was {samples!r}")
+            p.add("sweep.samples", f"must be an integer >= 1 with a [random] table but was {samples!r}")
     elif samples is not None or "sampling_seed" in sw:
-        raise _err(path, "sweep.samples" if samples is not None else "sweep.sampling_seed",
-                   "is used only with a [random] table")
+        p.add("sweep.samples" if samples is not None else "sweep.sampling_seed", "is used only with a [random] table")
 
 
 def _check_random_entry(ctx, key, spec, fixed):
-    path, where = ctx.path, f"random.{key}"
+    """One [random] entry with its bounds or choices checked; None if it is at fault."""
+    p, where, n0 = ctx.p, f"random.{key}", len(ctx.p)
     if not isinstance(spec, dict):
-        raise _err(path, where, f"must be a table {{dist = ..., ...}} but was {spec!r}")
+        p.add(where, f"must be a table {{dist = ..., ...}} but was {spec!r}")
+        return None
     dist = spec.get("dist")
     if dist not in DISTS:
-        raise _err(path, f"{where}.dist", f"must be one of {', '.join(DISTS)} but was {dist!r}")
+        p.add(f"{where}.dist", f"must be one of {', '.join(DISTS)} but was {dist!r}")
+        return None
     for k in spec:
         if k != "dist" and k not in DISTS[dist]:
-            raise _err(path, f"{where}.{k}", f"unknown key for {dist}; allowed: {', '.join(DISTS[dist])}")
+            p.add(f"{where}.{k}", f"unknown key for {dist}; allowed: {', '.join(DISTS[dist])}")
     for k in DISTS[dist]:
         if k not in spec:
-            raise _err(path, f"{where}.{k}", f"is required for dist = {dist!r}")
+            p.add(f"{where}.{k}", f"is required for dist = {dist!r}")
+    if len(p) > n0:
+        return None
     if dist == "choice":
         vals = spec["values"]
         if not isinstance(vals, list) or not vals:
-            raise _err(path, f"{where}.values", f"must be a non-empty list but was {vals!r}")
-        spec["values"] = [ctx.value(f"{where}.values[{i}]", key, v, fixed) for i, v in enumerate(vals)]
-        return spec
+            p.add(f"{where}.values", f"must be a non-empty list but was {vals!r}")
+            return None
+        checked = [ctx.value(f"{where}.values[{i}]", key, v, fixed) for i, v in enumerate(vals)]
+        spec["values"] = [v for ok, v in checked if ok]
+        return spec if all(ok for ok, _ in checked) else None
     lo, hi = spec["low"], spec["high"]
     for k, v in (("low", lo), ("high", hi)):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise _err(path, f"{where}.{k}", f"must be a finite number but was {v!r}")
+            p.add(f"{where}.{k}", f"must be a finite number but was {v!r}")
+    if len(p) > n0:
+        return None
     if not lo < hi:
-        raise _err(path, where, f"low must be < high but was low = {lo!r}, high = {hi!r}")
+        p.add(where, f"low must be < high but was low = {lo!r}, high = {hi!r}")
     if dist == "loguniform" and not lo > 0:
-        raise _err(path, f"{where}.low", f"must be > 0 for loguniform but was {lo!r}")
+        p.add(f"{where}.low", f"must be > 0 for loguniform but was {lo!r}")
+    if len(p) > n0:
+        return None
     spec["low"], spec["high"] = float(lo), float(hi)
-    for k in ("low", "high"):
-        ctx.value(f"{where}.{k}", key, spec[k], fixed)
-    return spec
+    ok = [ctx.value(f"{where}.{k}", key, spec[k], fixed)[0] for k in ("low", "high")]
+    return spec if all(ok) else None
 
 
-def _check_plot_table(path, plot, params):
-    for key, value in plot.items():
-        if key not in PLOT_KEYS:
-            raise _err(path, f"plot.{key}", f"unknown key; allowed: {', '.join(sorted(PLOT_KEYS))}")
-        if not isinstance(value, PLOT_KEYS[key]):
-            raise _err(path, f"plot.{key}", f"must be a {PLOT_KEYS[key].__name__} but was {value!r}")
+def _check_plot_table(p, plot, params):
+    plot = _typed(p, "plot", plot, PLOT_KEYS)
     allowed = params + ["controller", "seed"] + ["road.Gq"] * ("road.class" in params)
     for key in ("x", "facet"):
         if key in plot and plot[key] not in allowed:
-            raise _err(path, f"plot.{key}", f"{plot[key]!r} is not a varied parameter; varied: "
-                                            f"{', '.join(params) or 'none'}")
+            p.add(f"plot.{key}", f"{plot[key]!r} is not a varied parameter; varied: {', '.join(params) or 'none'}")
     return plot
