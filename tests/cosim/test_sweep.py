@@ -148,6 +148,7 @@ def test_a_failing_run_is_recorded_in_its_row(tmp_path, fmu_dir, capsys):
     ('[sweep]\nscenario = "{base}"\n[random]\n"vehicle.m_b" = {{dist = "uniform", low = 1.0, high = 2.0}}',
      "sweep.samples"),
     ('[sweep]\nscenario = "nowhere.toml"', "sweep.scenario"),
+    ('[sweep]\nscenario = "{base}"\n[scenarios.far]\nscenario = "nowhere.toml"', "scenarios.far.scenario"),
     ('[sweep]\nscenario = "{base}"\n[grid]\n"vehicle.m_bb" = [1.0]', "grid.vehicle.m_bb[0]"),
     ('[sweep]\nscenario = "{base}"\n[grid]\n"controller.fd_scale" = [1.0, 0.0]', "grid.controller.fd_scale[1]"),
     ('[sweep]\nscenario = "{base}"\ncontrollers = ["npc"]\n[grid]\n'
@@ -167,6 +168,54 @@ def test_bad_sweep_file_exits_2_with_one_line(tmp_path, fmu_dir, capsys, table, 
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("hers-cosim: ")
     assert "bad.toml" in err and key in err, err
+
+
+SEVERAL = """[sweep]
+scenario = "{base}"
+controllers = ["npc"]
+realisations = 0
+[set]
+"vehicle.m_b" = -1.0
+[grid]
+"road.class" = ["C", "Z"]
+[plot]
+x = "vehicle.k_s"
+"""
+
+
+def test_a_sweep_file_reports_every_problem_at_once(tmp_path, fmu_dir, capsys):
+    """As a scenario file does: each problem with its key, the value and what is allowed, on one line."""
+    from cosim.sweep import SweepError
+    sweep = _write(tmp_path / "several.toml", SEVERAL.format(base=BASE))
+    with pytest.raises(SweepError) as info:
+        load_sweep(sweep, fmu_dir=fmu_dir)
+    e = info.value
+    # the bad fixed value is reported once, not again on every grid value checked beside it
+    assert [k for k, _ in e.problems] == ["sweep.realisations", "set.vehicle.m_b", "grid.road.class[1]", "plot.x"]
+    why = dict(e.problems)
+    assert why["sweep.realisations"] == "must be >= 1 but was 0"
+    assert why["set.vehicle.m_b"].startswith("-1.0 is rejected by the scenario: vehicle.m_b: must be in [")
+    assert why["set.vehicle.m_b"].endswith("but was -1.0")
+    assert why["grid.road.class[1]"] == f"must be one of {', '.join(ROAD_CLASSES)} (ISO 8608) but was 'Z'"
+    assert why["plot.x"] == "'vehicle.k_s' is not a varied parameter; varied: road.class"
+    assert e.path == sweep and str(e) == f"{sweep}: " + "; ".join(f"{k}: {m}" for k, m in e.problems)
+    assert cli(["sweep", str(sweep), "--fmus", str(fmu_dir), "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err == f"hers-cosim: {e}\n"
+
+
+def test_a_missing_scenario_is_reported_with_the_other_problems(tmp_path, fmu_dir):
+    """Alone a missing file is a FileNotFoundError; beside other problems it is one of them."""
+    from cosim.sweep import SweepError
+    sweep = _write(tmp_path / "far.toml", f'[sweep]\nscenario = "{BASE}"\ncolour = 1\n'
+                                          f'[scenarios.far]\nscenario = "nowhere.toml"\n')
+    with pytest.raises(SweepError) as info:
+        load_sweep(sweep, fmu_dir=fmu_dir)
+    assert [k for k, _ in info.value.problems] == ["sweep.colour", "scenarios.far.scenario"]
+    assert "nowhere.toml does not exist" in info.value.problems[1][1]
+    _write(sweep, f'[sweep]\nscenario = "{BASE}"\n[scenarios.far]\nscenario = "nowhere.toml"\n')
+    with pytest.raises(FileNotFoundError, match=r"far.toml: scenarios.far.scenario: scenario file .*nowhere.toml"):
+        load_sweep(sweep, fmu_dir=fmu_dir)
 
 
 def test_example_sweeps_load_and_expand(fmu_dir):
