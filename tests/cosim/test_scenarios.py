@@ -68,7 +68,7 @@ def test_a_missing_system_lists_every_place_it_looked(nowhere, capsys):
     for place in ((nowhere / "../../fmus/HersSystem.ssp").resolve(), nowhere / "cwd" / "fmus" / "HersSystem.ssp",
                   nowhere / "project" / "fmus" / "HersSystem.ssp"):
         assert str(place) in text, text
-    assert "python build_fmu.py" in text and "--fmus" in text
+    assert "python build_fmu.py" in text and "--fmus" in text and f"{copy}: scenario.system: " in text
     assert cli(["run", str(copy)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "looked in" in err
