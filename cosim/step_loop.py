@@ -22,6 +22,7 @@ import ctypes
 
 from . import step_loop_loader
 from .fmu import FMI_WARNING
+from .step_calls import CALLS
 
 __all__ = ["Pool", "Stepper"]
 
@@ -109,6 +110,8 @@ class Stepper:
                         moves(u.in_runs, ctypes.addressof(u.in_buf)) if u.n_in else [],
                         u.out_vr, u.n_out, u.out_buf, u.n_bout, u.bout_vr, u.bout_buf,
                         [(j, slot) for j, slot in u.bool_slots]) for u in self.order]
+        # exchange, step, get per group: unit by unit (Gauss-Seidel) or each for all units (Jacobi)
+        self._groups = [[u] for u in self._units] if self.gs else [self._units]
         self._rec = [(_D * c, pool + _D * s, _D * n) for c, s, n in self.record]
         if self.table is not None and self.table.shape[1]:
             self._tab = (pool + _D * self.pool.table_offset, self.table.ctypes.data, _D * self.table.shape[1])
@@ -117,54 +120,34 @@ class Stepper:
 
     def _python(self, k0, k1, rows):
         memmove, pool = ctypes.memmove, self.pool.buf
-        t0, h, gs, units, rec, tab = self.t0, self.h, self.gs, self._units, self._rec, self._tab
+        t0, h, groups, rec, tab = self.t0, self.h, self._groups, self._rec, self._tab
+        set_real, do_step, get_real, get_bool = CALLS
         row_bytes = _D * self.row_len
         for k in range(k0, k1):
             t = t0 + k * h
             if tab is not None:
                 memmove(tab[0], tab[1] + k * tab[2], tab[2])
-            if gs:
-                for u, c, f_set, f_do, f_get, f_getb, n_in, in_vr, in_buf, moves, out_vr, n_out, out_buf, \
-                        n_bout, bout_vr, bout, slots in units:
+            for group in groups:  # Gauss-Seidel: one unit after the other; Jacobi: all units at once
+                for u, c, f_set, f_do, f_get, f_getb, n_in, in_vr, in_buf, moves, *_ in group:
                     if n_in:
                         for m in moves:
                             memmove(*m)
                         st = f_set(c, in_vr, n_in, in_buf)
                         if st > FMI_WARNING:
-                            return k - k0, (u, "fmi2SetReal", t, st)
+                            return k - k0, (u, set_real, t, st)
+                for u, c, f_set, f_do, *_ in group:
                     st = f_do(c, t, h, 1)
                     if st > FMI_WARNING:
-                        return k - k0, (u, "fmi2DoStep", t, st)
-                    st = f_get(c, out_vr, n_out, out_buf)
-                    if st > FMI_WARNING:
-                        return k - k0, (u, "fmi2GetReal", t, st)
-                    if n_bout:
-                        st = f_getb(c, bout_vr, n_bout, bout)
-                        if st > FMI_WARNING:
-                            return k - k0, (u, "fmi2GetBoolean", t, st)
-                        for j, slot in slots:
-                            pool[slot] = bout[j]
-            else:
-                for u, c, f_set, f_do, f_get, f_getb, n_in, in_vr, in_buf, moves, *_ in units:
-                    if n_in:
-                        for m in moves:
-                            memmove(*m)
-                        st = f_set(c, in_vr, n_in, in_buf)
-                        if st > FMI_WARNING:
-                            return k - k0, (u, "fmi2SetReal", t, st)
-                for u, c, f_set, f_do, *_ in units:
-                    st = f_do(c, t, h, 1)
-                    if st > FMI_WARNING:
-                        return k - k0, (u, "fmi2DoStep", t, st)
+                        return k - k0, (u, do_step, t, st)
                 for u, c, f_set, f_do, f_get, f_getb, n_in, in_vr, in_buf, moves, out_vr, n_out, out_buf, \
-                        n_bout, bout_vr, bout, slots in units:
+                        n_bout, bout_vr, bout, slots in group:
                     st = f_get(c, out_vr, n_out, out_buf)
                     if st > FMI_WARNING:
-                        return k - k0, (u, "fmi2GetReal", t, st)
+                        return k - k0, (u, get_real, t, st)
                     if n_bout:
                         st = f_getb(c, bout_vr, n_bout, bout)
                         if st > FMI_WARNING:
-                            return k - k0, (u, "fmi2GetBoolean", t, st)
+                            return k - k0, (u, get_bool, t, st)
                         for j, slot in slots:
                             pool[slot] = bout[j]
             row = rows + (k - k0) * row_bytes
