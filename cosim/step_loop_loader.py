@@ -1,10 +1,10 @@
-"""The C stepping kernel (cosim/stepper.c): compiled with the host's C compiler at first use, cached, loaded.
+"""The loader of the C step loop (cosim/step_loop.c): built with the host's C compiler at first use, cached, loaded.
 
 The shared library goes to ``$HERS_COSIM_CACHE`` (default ``$XDG_CACHE_HOME/hers-fmu``, else
 ``~/.cache/hers-fmu``), named by a hash of the source, the compiler's version and the platform, so a
 changed source or compiler builds a new one and concurrent processes (sweep workers) never see a
 half-written file.  Without a working compiler `library()` returns None, `reason()` says why, and
-`cosim.stepping.Stepper` runs its Python loop instead: the same calls, the same numbers.
+`cosim.step_loop.Stepper` runs its Python loop instead: the same calls, the same numbers.
 ``HERS_COSIM_KERNEL=0`` forces the Python loop.  ``CC`` names the compiler (default: cc, else gcc).
 """
 import ctypes
@@ -17,11 +17,11 @@ import sys
 import tempfile
 from pathlib import Path
 
-from .stepping import CALLS
+from .step_calls import CALLS
 
 __all__ = ["library", "reason", "plan", "SOURCE", "cache_dir"]
 
-SOURCE = Path(__file__).with_name("stepper.c")
+SOURCE = Path(__file__).with_name("step_loop.c")
 FLAGS = ["-std=c99", "-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-fast-math"]
 _STATE = {}
 _D = ctypes.sizeof(ctypes.c_double)
@@ -79,7 +79,7 @@ def _build():
     key = hashlib.sha256(SOURCE.read_bytes() + version.encode() + " ".join(FLAGS).encode()
                          + f"{platform.machine()} {sys.maxsize}".encode()).hexdigest()[:16]
     for folder in (cache_dir(), Path(tempfile.gettempdir()) / f"hers-fmu-{os.getuid()}"):
-        lib = folder / f"stepper-{key}.so"
+        lib = folder / f"step_loop-{key}.so"
         try:
             folder.mkdir(mode=0o700, parents=True, exist_ok=True)
             st = folder.stat()
@@ -89,7 +89,7 @@ def _build():
             continue  # someone else's, or writable by others: never load a library from there
         if not lib.exists():
             try:
-                fd, tmp = tempfile.mkstemp(dir=folder, prefix=".stepper-", suffix=".so")
+                fd, tmp = tempfile.mkstemp(dir=folder, prefix=".step_loop-", suffix=".so")
                 os.close(fd)
             except OSError:
                 continue  # not writable: the next folder
@@ -103,7 +103,7 @@ def _build():
         except OSError as e:
             return None, f"cannot load {lib}: {e}"
         if dll.hers_sizeof_unit() != ctypes.sizeof(_Unit) or dll.hers_sizeof_plan() != ctypes.sizeof(_Plan):
-            return None, f"{lib}: structure layout differs from cosim/kernel.py"
+            return None, f"{lib}: structure layout differs from cosim/step_loop_loader.py"
         fn = dll.hers_run_steps
         fn.argtypes = [ctypes.POINTER(_Plan), ctypes.c_long, ctypes.c_long, ctypes.c_void_p]
         fn.restype = ctypes.c_long
@@ -175,6 +175,6 @@ class _Kernel:
 
 
 def plan(stepper):
-    """A kernel run for `stepper` (cosim.stepping.Stepper), or None when the kernel cannot be built here."""
+    """A kernel run for `stepper` (cosim.step_loop.Stepper), or None when the kernel cannot be built here."""
     fn = library()
     return None if fn is None else _Kernel(fn, stepper)
