@@ -20,7 +20,7 @@ Algorithms
 Communication points are t_k = t0 + k h (never accumulated).  Row k of the
 result holds the outputs at t_k: the state after the step that ended there.
 The fmi2* functions are called through ctypes with preallocated buffers.
-Initialization runs in Python; the step loop is `cosim.stepping`: every
+Initialization runs in Python; the step loop is `cosim.step_loop`: every
 output in one buffer, and the loop in a small C kernel compiled at first use
 (the Python loop, with the same calls and numbers, where no compiler is).
 """
@@ -80,10 +80,10 @@ class Master:
         (times [s], {input name: values}), sampled by linear interpolation at
         every communication point (see `replay`).
     kernel : bool
-        Step in the C kernel (cosim/stepper.c, compiled at first use) when it
+        Step in the C kernel (cosim/step_loop.c, compiled at first use) when it
         can be built here; else, or with False, in the Python loop.  Both make
         the same calls in the same order and give the same numbers bit for bit
-        (cosim.stepping); `stepper` says which one ran ("c" or "python").
+        (cosim.step_loop); `stepper` says which one ran ("c" or "python").
     """
 
     def __init__(self, system, step, stop_time, start_time=0.0, algorithm="gauss-seidel", values=None,
@@ -162,7 +162,7 @@ class Master:
 
     def _wire(self, units):
         names = [(comp, name) for comp, (_, values) in self.tables.items() for name in values]
-        # every output in one pool (cosim.stepping): fmi2GetReal writes where links and the recorder read
+        # every output in one pool (cosim.step_loop): fmi2GetReal writes where links and the recorder read
         self._pool = pool = Pool(units, len(names))
         inputs = {n: [] for n in units}
         for c in self.coupling.connections:
