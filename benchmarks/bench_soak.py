@@ -318,6 +318,14 @@ def _f(x):
     return "n/a (run too short)" if x is None else f"{x:.0f}"
 
 
+def _print_run(r):
+    """The steps, time and memory lines of one soak run's report `r`."""
+    print(f"    {r['steps']} steps, {r['wall_s']:.0f} s wall ({r['us_per_step']:.1f} us/step); RSS "
+          f"{r['rss_before_kb'] / 1024:.1f} MB -> {r['rss_end_kb'] / 1024:.1f} MB; growth "
+          f"{_f(r['rss_growth_kb_per_hour'])} kB per simulated hour; peak +{r['peak_rss_growth_kb']} kB")
+    print("    RSS over the run [MB]: " + _profile_text(r))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--hours", type=float, default=1.0, help="simulated time of the long runs [h] (default 1)")
@@ -345,10 +353,7 @@ def main(argv=None):
         if not args.skip_master:
             print(f"[1] cosim Master: {args.hours} h at {args.step} s ...", flush=True)
             report["master"] = m = soak_master(fmu_dir, args.hours, args.step, tmp)
-            print(f"    {m['steps']} steps, {m['wall_s']:.0f} s wall ({m['us_per_step']:.1f} us/step); RSS "
-                  f"{m['rss_before_kb'] / 1024:.1f} MB -> {m['rss_end_kb'] / 1024:.1f} MB; growth "
-                  f"{_f(m['rss_growth_kb_per_hour'])} kB per simulated hour; peak +{m['peak_rss_growth_kb']} kB")
-            print("    RSS over the run [MB]: " + _profile_text(m))
+            _print_run(m)
             print(f"    grid t_k = t0 + k h: {m['grid_t_k_equals_t0_plus_k_h']}; Road.q bitwise equal to q(t_k + h): "
                   f"{m['road_q_bitwise_equal_rows']} / {m['rows']} rows; finite: {m['all_finite']}")
             print(f"    fds {m['fds_before']} -> {m['fds_after']}; TMPDIR {m['tmp_before']} -> {m['tmp_after']}")
@@ -356,10 +361,7 @@ def main(argv=None):
             print(f"[2] Ecos (pinned to CPU 0): {args.hours} h at {args.step} s ...", flush=True)
             try:
                 report["ecos"] = e = soak_ecos(fmu_dir, args.hours, args.step, tmp)
-                print(f"    {e['steps']} steps, {e['wall_s']:.0f} s wall ({e['us_per_step']:.1f} us/step); RSS "
-                      f"{e['rss_before_kb'] / 1024:.1f} MB -> {e['rss_end_kb'] / 1024:.1f} MB; growth "
-                      f"{_f(e['rss_growth_kb_per_hour'])} kB per simulated hour; peak +{e['peak_rss_growth_kb']} kB")
-                print("    RSS over the run [MB]: " + _profile_text(e))
+                _print_run(e)
                 print(f"    Ecos time grid: final t = {e['final_time_repr']} (ideal {e['ideal_final_time_repr']}), "
                       f"max |t_k - k h| = {e['grid_max_abs_drift_s']:.3g} s, {e['grid_rows_exact']} / {e['rows']} "
                       f"rows exact; z2(end) = {e['z2_end']!r}")

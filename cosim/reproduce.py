@@ -49,6 +49,12 @@ class _Report:
         fmt = (lambda x: f"{x:.4g} {unit}".strip() if isinstance(x, (int, float)) else str(x))
         self.rows.append(f"| {quantity} | {fmt(paper)} | {fmt(ours)} | {diff} | {baseline} |")
 
+    def save(self, fig, name, plt):
+        """Writes `fig` to figures/`name` (PNG, 110 dpi) and closes it."""
+        fig.tight_layout()
+        fig.savefig(self.fig / name, dpi=110)
+        plt.close(fig)
+
 
 def reproduce(out_dir="docs", fmu_dir=None, quick=False, progress=True):
     """Run the paper's experiments and write ``out_dir/reproduction.md`` with figures; return its path."""
@@ -112,9 +118,7 @@ def _fig7(rep, fmu_dir, plt):
         a.grid(alpha=0.3)
         a.legend(fontsize=8)
     fig.suptitle("Fig. 7: HESA force, 1.67 Hz, 50 mm sinusoid (HersController FMU alone)")
-    fig.tight_layout()
-    fig.savefig(rep.fig / "fig7_hesa_loops.png", dpi=110)
-    plt.close(fig)
+    rep.save(fig, "fig7_hesa_loops.png", plt)
     rep.row("Fig. 7 peak force, 3 A", rep_p, peaks[3.0], "HESA model (Eq. 20), passive 3 A", "N")
     rep.row("Fig. 7 peak force, 5 A", "not printed", peaks[5.0], "HESA model (Eq. 20), passive 5 A", "N")
     rep.data["fig7_peaks_N"] = peaks
@@ -151,9 +155,7 @@ def _fig8_eigen(rep, fmu_dir, cache, plt, quick):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("Sec. 5.1 / Fig. 8: response to a 10 mm, 10 ms road impulse")
-    fig.tight_layout()
-    fig.savefig(rep.fig / "fig8_impulse.png", dpi=110)
-    plt.close(fig)
+    rep.save(fig, "fig8_impulse.png", plt)
     car = md_start(fmu_dir / "QuarterCar.fmu", ["m_b", "m_w", "k_s", "k_t"])
     hesa = md_start(fmu_dir / "HersController.fmu", ["c_comp", "c_ext", "k_s", "I_max"])
     eig = {}
@@ -262,9 +264,7 @@ def _overlay(rep, plt, runs, name, title, t_max):
         a.grid(alpha=0.3)
     ax[0].legend(fontsize=7, ncol=3)
     ax[0].set_title(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(rep.fig / name, dpi=110)
-    plt.close(fig)
+    rep.save(fig, name, plt)
 
 
 def _fig9(rep, run, plt, freqs, bar):
@@ -282,9 +282,7 @@ def _fig9(rep, run, plt, freqs, bar):
     ax.legend(fontsize=8)
     ax.set_title("Fig. 9: amplitude-frequency characteristic, steady 10 mm sine, fundamental by least squares",
                  fontsize=9)
-    fig.tight_layout()
-    fig.savefig(rep.fig / "fig9_amplitude_frequency.png", dpi=110)
-    plt.close(fig)
+    rep.save(fig, "fig9_amplitude_frequency.png", plt)
     g = {v: np.array(x) for v, x in gains.items()}
     hi = freqs >= 8.0
     ratio_hi = float(np.mean(g["npc"][hi] / g["skyhook"][hi])) if hi.any() else float("nan")
@@ -324,9 +322,7 @@ def _fig15(rep, fmu_dir, plt, quick):
     ax.set_ylabel("fd [mm]")
     ax.set_zlabel("I [A]")
     ax.set_title("Fig. 15: NPC optimal current", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(rep.fig / "fig15_current_map.png", dpi=110)
-    plt.close(fig)
+    rep.save(fig, "fig15_current_map.png", plt)
     active = np.mean(current > 0)
     rep.data["fig15_share_nonzero"] = float(active)
     rep.sections.append(("Fig. 15: optimal current map", "fig15_current_map.png",

@@ -30,7 +30,7 @@ import importlib.metadata
 import zipfile
 from pathlib import Path
 
-__all__ = ["LicenseError", "project_license", "pythonfmu_license", "fmi2_headers_notice", "cppfmu_license",
+__all__ = ["LicenseError", "project_license", "pythonfmu_license", "fmi2_headers_notice", "bsd_notice", "cppfmu_license",
            "container_license", "container_headers_notices", "fmu_licenses", "add_licenses", "LICENSE_DIR"]
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -43,12 +43,16 @@ class LicenseError(RuntimeError):
     """A licence text that an FMU must carry could not be found; the message names it and where it was looked for."""
 
 
+def _kept_text(path, what):
+    """The text of a licence kept in the repository; LicenseError naming `what` and `path` if it is missing."""
+    if not path.is_file():
+        raise LicenseError(f"{what} {path} is missing")
+    return path.read_text(encoding="utf-8")
+
+
 def project_license():
     """The repository's LICENSE (MIT)."""
-    path = ROOT / "LICENSE"
-    if not path.is_file():
-        raise LicenseError(f"the project's licence {path} is missing")
-    return path.read_text(encoding="utf-8")
+    return _kept_text(ROOT / "LICENSE", "the project's licence")
 
 
 def _distribution_license(dist_name):
@@ -81,13 +85,10 @@ def container_license():
 
 def cppfmu_license():
     """The Mozilla Public License 2.0 (Debian's /usr/share/common-licenses/MPL-2.0, kept in the repository)."""
-    path = _THIRD_PARTY / "MPL-2.0.txt"
-    if not path.is_file():
-        raise LicenseError(f"the MPL 2.0 text {path} is missing")
-    return path.read_text(encoding="utf-8")
+    return _kept_text(_THIRD_PARTY / "MPL-2.0.txt", "the MPL 2.0 text")
 
 
-def _bsd_notice(header):
+def bsd_notice(header):
     """The copyright and 2-Clause BSD notice at the head of an FMI header file."""
     text = header.read_text(encoding="utf-8", errors="replace")
     start = text.find("Copyright")
@@ -101,7 +102,7 @@ def fmi2_headers_notice():
     """The copyright and 2-Clause BSD notice of the FMI 2.0 headers the guard is compiled against."""
     from fmus.guard.guard import find_fmi2_headers
 
-    return _bsd_notice(find_fmi2_headers() / "fmi2Functions.h")
+    return bsd_notice(find_fmi2_headers() / "fmi2Functions.h")
 
 
 def container_headers_notices():
@@ -117,7 +118,7 @@ def container_headers_notices():
         header = folder / f"fmi{v}Functions.h"
         if not header.is_file():
             raise LicenseError(f"the FMI {v}.0 header {header} of fmu-manipulation-toolbox is missing")
-        out[v] = _bsd_notice(header)
+        out[v] = bsd_notice(header)
     return out
 
 

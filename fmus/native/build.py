@@ -163,17 +163,8 @@ since reordered floating-point operations would change the results.</p>
 
 def _headers_notice(fmi_version: int) -> str:
     """The copyright and 2-Clause BSD notice of the FMI headers the binary is compiled against."""
-    if fmi_version == 2:
-        from fmus.licenses import fmi2_headers_notice
-        return fmi2_headers_notice()
-    from fmus.licenses import LicenseError
-    header = _fmi_headers(3) / "fmi3Functions.h"
-    text = header.read_text(encoding="utf-8", errors="replace")
-    start = text.find("Copyright")
-    end = text.find("*/", start)
-    if start < 0 or end < 0 or "BSD" not in text[start:end]:
-        raise LicenseError(f"no copyright notice with the BSD licence found in {header}")
-    return text[start:end].rstrip() + "\n"
+    from fmus.licenses import bsd_notice, fmi2_headers_notice
+    return fmi2_headers_notice() if fmi_version == 2 else bsd_notice(_fmi_headers(3) / "fmi3Functions.h")
 
 
 def licenses(fmi_version: int) -> dict:
