@@ -230,7 +230,7 @@ def main(argv=None):
                        check=True, capture_output=True)
         ssp = builds[""]
         from cosim.master import FmuCache
-        from tests.support import masters
+        import hosts as masters
         masters.defuse_pythonfmu_exit()
         cache = FmuCache()
         us, cpu = {}, {}
@@ -259,7 +259,7 @@ def main(argv=None):
             row(f"libcosim{suffix}", lambda: trace(masters.run_libcosim(path, 1e-3, seconds, VALUES, workers=0)))
             row(f"libcosim_norecord{suffix}",
                 lambda: trace(masters.run_libcosim(path, 1e-3, seconds, VALUES, workers=0, record=False)))
-        from tests.support.fmi3_loop import run_fmi3
+        from hosts.fmi3_loop import run_fmi3
         row("fmpy_fmi3_loop_native", lambda: trace(run_fmi3(fmi3 / "HersSystem.ssp", 1e-3, seconds, VALUES,
                                                             algorithm="gauss-seidel")))
         row("ecos_pinned_norecord_native_fmi3", lambda: trace(masters.run_ecos(

@@ -1,4 +1,4 @@
-"""Cost of the native FMUs with no Python anywhere: tests/support/platform_host.c (built with gcc) runs the three native FMUs of
+"""Cost of the native FMUs with no Python anywhere: hosts/platform_host.c (built with gcc) runs the three native FMUs of
 HersSystem.ssp (all 45 connections, cosim's Gauss-Seidel scheme) on the random road with NPC.
 
     python benchmarks/bench_native.py [--seconds 20] [--repeat 5]
@@ -25,7 +25,7 @@ def main(argv=None):
     ap.add_argument("--seconds", type=float, default=20.0, help="simulated time [s] at h = 1 ms")
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args(argv)
-    from tests.support.native import compile_host, host_plan
+    from hosts.native_host import compile_host, host_plan
     with tempfile.TemporaryDirectory(prefix="bench_native_") as tmp:
         tmp = Path(tmp)
         subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--native", "--out", str(tmp / "fmus")],

@@ -1,5 +1,5 @@
-"""Worst-case doStep time of each native FMU, FMI 2.0 and 3.0: the C host tests/support/rt_host.c runs one FMU
-for N doSteps at h = 1 ms with its inputs driven (tests/support/realtime.py: HersController NPC on the HESA with
+"""Worst-case doStep time of each native FMU, FMI 2.0 and 3.0: the C host hosts/rt_host.c runs one FMU
+for N doSteps at h = 1 ms with its inputs driven (hosts/realtime.py: HersController NPC on the HESA with
 vd, fd ... sines through every regime; QuarterCar a road and a force through its three damper kinds; Road the
 random profile) and takes clock_gettime(CLOCK_MONOTONIC) around each doStep call into an array allocated
 before the run.
@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(ROOT)]
 
-from tests.support import realtime as R  # noqa: E402
+from hosts import realtime as R  # noqa: E402
 
 MODELS = ("HersController", "QuarterCar", "Road")
 

@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 CHILD = r"""
 import sys
 sys.path.insert(0, {root!r})
-from tests.support import masters as M
+import hosts as M
 M.defuse_pythonfmu_exit()
 V = {{"Road": {{"profile": 2, "Gq": 256e-6, "v0": 20.0, "seed": 1}}, "HersController": {{"controller": 1}}}}
 engine, ssp, seconds = {engine!r}, {ssp!r}, {seconds!r}

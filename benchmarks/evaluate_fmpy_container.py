@@ -26,7 +26,6 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tests"))
 
 OUTPUTS = [("QuarterCar", "z2ddot"), ("QuarterCar", "fd"), ("QuarterCar", "F_tire"), ("HersController", "I"),
            ("HersController", "F"), ("HersController", "P_elec")]
@@ -99,7 +98,7 @@ def run(fmu, start_values):
 
 
 def main(argv=None):
-    import masters as M
+    import hosts as M
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--ssp", default=str(ROOT / "fmus" / "HersSystem.ssp"))

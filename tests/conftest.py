@@ -55,7 +55,7 @@ def wine(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def platform_hosts(wine, tmp_path_factory):
-    """{platform: the C host tests/support/platform_host.c built for it, or why it cannot be built or run here}
+    """{platform: the C host hosts/platform_host.c built for it, or why it cannot be built or run here}
     for x86_64-linux, aarch64-linux, x86_64-windows and x86-windows."""
     from fmus.native import platforms as P
     from tests.support.platform_host import Host

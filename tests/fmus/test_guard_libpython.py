@@ -1,6 +1,6 @@
 """The pythonfmu FMUs in a host without Python: the guard loads the libpython that built them.
 
-* tests/support/platform_host.c (no libpython linked, no LD_PRELOAD) runs the three pythonfmu FMUs of
+* hosts/platform_host.c (no libpython linked, no LD_PRELOAD) runs the three pythonfmu FMUs of
   HersSystem.ssp (1 s of the bump, Gauss-Seidel): every recorded output is bit for bit cosim's run of the same
   FMUs in fmpy.
 * What is searched, in order: HERS_FMU_LIBPYTHON, the path recorded at build time, the soname on the loader's
@@ -26,8 +26,8 @@ import numpy as np
 import pytest
 
 from fmus.guard.guard import LIBPYTHON_ENV, BuildingPython, building_python, generate_header, guard_fmu
-from tests.support import masters as M
-from tests.support.native import Model, compile_host, host_plan
+import hosts as M
+from hosts.native_host import Model, compile_host, host_plan
 
 if not sys.platform.startswith("linux") or shutil.which("gcc") is None:
     pytest.skip("the guard is linux64 only and needs gcc", allow_module_level=True)

@@ -9,7 +9,7 @@ directional derivatives, and no Python on the host.
 * 0 problems in fmpy.validation and in `fmutool -check`, FMI 2.0 and 3.0; needsExecutionTool="false";
   sources/ (with buildDescription.xml) rebuild the binary with `fmpy compile`, and the rebuilt FMU gives the
   same numbers; the binary needs only libc and libm.
-* A C host (tests/support/platform_host.c, here built with gcc) dlopens the three native FMUs, wires them like HersSystem.ssp and runs 1 s of
+* A C host (hosts/platform_host.c, here built with gcc) dlopens the three native FMUs, wires them like HersSystem.ssp and runs 1 s of
   the bump with cosim's Gauss-Seidel scheme: its z2'' agrees with cosim's run of the pythonfmu build to 1e-9.
   The ecos CLI runs the native SSP with no LD_PRELOAD.
 """
@@ -28,8 +28,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support import masters as M
-from tests.support.native import MODELS, Model, Raw, bits, compile_host, host_plan, read_everything
+import hosts as M
+from hosts.native_host import compile_host, host_plan
+from tests.support.native import MODELS, Model, Raw, bits, read_everything
 
 ROOT = Path(__file__).resolve().parents[2]
 if shutil.which("gcc") is None:

@@ -1,7 +1,7 @@
 """What a real-time (HIL) target asks of the native FMUs, FMI 2.0 and 3.0, checked on the binaries built here.
 
 * After initialization nothing is allocated, no file is touched, no lock taken, no locale or environment read
-  and no number formatted: tests/support/rt_host.c runs each model for 20,000 steps of 1 ms with logging on
+  and no number formatted: hosts/rt_host.c runs each model for 20,000 steps of 1 ms with logging on
   (every control law on the HESA, the linear damper, two laws on the ideal damper; every road profile; the
   quarter car through its held-force, tangent and table phases), sets every input and reads every variable
   after each step (one call per type and one per variable), and counts each call the FMU makes into the C
@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.support import realtime as R
+from hosts import realtime as R
 
 ROOT = Path(__file__).resolve().parents[2]
 MODELS = ("HersController", "QuarterCar", "Road")

@@ -1,5 +1,5 @@
 """Every native binary that can run on this machine, run: the cross-check sets and the 1 s bump of HersSystem.ssp
-played by the C host tests/support/platform_host.c, compiled for each platform and run natively (x86-64 Linux,
+played by the C host hosts/platform_host.c, compiled for each platform and run natively (x86-64 Linux,
 the reference), under wine (win64 and win32 of FMI 2.0, x86_64-windows and x86-windows of FMI 3.0) and under
 qemu-aarch64 (aarch64-linux of FMI 3.0).  One host process per platform plays every set and then the bump.
 
@@ -238,7 +238,7 @@ def test_the_reference_host_plays_every_set_as_its_reference(sets, play, version
 def test_the_reference_host_runs_the_bump_as_cosim_does(play, native_fmu_dir):
     """x86-64 Linux, FMI 2.0: the bump system is cosim's Gauss-Seidel run of the native SSP bit for bit, every
     output of every FMU; FMI 3.0's is FMI 2.0's bit for bit."""
-    from tests.support import masters as M
+    import hosts as M
 
     names, rows = play(2, "linux64")["HersSystem"]
     got = table(rows)

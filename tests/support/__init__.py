@@ -1,2 +1,3 @@
-"""Helpers shared by the tests and the benchmarks: one FMU instance through fmpy (fmi), the third-party masters
-(masters) and a host with nothing but the interpreter (bare_host, run as a script)."""
+"""Helpers of the tests: one FMU instance through fmpy (fmi), the native FMUs' raw host (native), the C host on
+every platform (platform_host) and a host with nothing but the interpreter (bare_host, run as a script).  What the
+benchmarks use too is in the package hosts."""

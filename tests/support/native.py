@@ -12,13 +12,12 @@ import ctypes
 import itertools
 import math
 import struct
-import subprocess
-import xml.etree.ElementTree as ET
-import zipfile
 from ctypes import byref, c_double, c_int, c_size_t, c_uint, c_void_p
 from pathlib import Path
 
 from fmpy import extract
+
+from hosts.native_host import Model
 
 OK, WARNING, DISCARD, ERROR, FATAL = range(5)
 MODELS = ("HersController", "QuarterCar", "Road")
@@ -35,26 +34,6 @@ def extracted(fmu: Path) -> str:
     if key not in _EXTRACTED:
         _EXTRACTED[key] = extract(key)
     return _EXTRACTED[key]
-
-
-class Model:
-    """The variables of a modelDescription.xml (FMI 2.0), parsed here."""
-
-    def __init__(self, fmu: Path):
-        with zipfile.ZipFile(fmu) as z:
-            root = ET.fromstring(z.read("modelDescription.xml"))
-        self.path = Path(fmu)
-        self.name = root.get("modelName")
-        self.guid = root.get("guid")
-        self.ident = root.find("CoSimulation").get("modelIdentifier")
-        self.vars = []
-        for sv in root.find("ModelVariables"):
-            el = next(c for c in sv if c.tag in ("Real", "Integer", "Boolean"))
-            self.vars.append(dict(name=sv.get("name"), vr=int(sv.get("valueReference")), type=el.tag,
-                                  causality=sv.get("causality"), start=el.get("start"), min=el.get("min"),
-                                  max=el.get("max")))
-        self.by_name = {v["name"]: v for v in self.vars}
-        self.of_type = {t: [v for v in self.vars if v["type"] == t] for t in ("Real", "Integer", "Boolean")}
 
 
 class Raw:
@@ -147,47 +126,3 @@ def read_everything(host: Raw):
 
 def finite(x):
     return isinstance(x, float) and math.isfinite(x)
-
-
-# ------------------------------------------------------------------------------------------------ the C host
-HOST_SOURCE = Path(__file__).with_name("platform_host.c")
-
-
-def compile_host(dest_dir: Path) -> Path:
-    """tests/support/platform_host.c, a host with no Python in it, compiled for this machine into dest_dir."""
-    from fmus.guard.guard import find_fmi2_headers
-    exe = Path(dest_dir) / "platform_host"
-    proc = subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{find_fmi2_headers()}",
-                           str(HOST_SOURCE), "-o", str(exe), "-ldl"], capture_output=True, text=True)
-    if proc.returncode != 0:
-        raise RuntimeError(f"gcc failed on {HOST_SOURCE}:\n{proc.stderr}")
-    return exe
-
-
-def host_plan(ssp_dir: Path, values, signals, h, n, resources=False) -> str:
-    """The plan file of platform_host: the FMUs of ssp_dir/HersSystem.ssp (unpacked into ssp_dir/unpacked), its
-    connections, values and records.  ``resources=True`` passes each FMU's resources folder as
-    fmuResourceLocation (pythonfmu reads its slave from there; a C model reads none)."""
-    from cosim.ssp import read_ssp
-    system = read_ssp(Path(ssp_dir) / "HersSystem.ssp")
-    lines, models = [], {}
-    for name in system.order():
-        fmu = system.components[name]
-        m = models[name] = Model(fmu)
-        unz = Path(ssp_dir) / "unpacked" / name
-        with zipfile.ZipFile(fmu) as z:
-            z.extractall(unz)
-        uri = f" {(unz / 'resources').as_uri()}" if resources else ""
-        lines.append(f"fmu {name} {unz / 'binaries' / 'linux64' / (m.ident + '.so')} {m.guid}{uri}")
-    for comp, vals in values.items():
-        for var, x in vals.items():
-            v = models[comp].by_name[var]
-            lines.append(f"{'real' if v['type'] == 'Real' else 'int'} {comp} {v['vr']} {x!r}")
-    for c in system.connections:
-        lines.append(f"link {c.end} {models[c.end].by_name[c.end_connector]['vr']} {c.start} "
-                     f"{models[c.start].by_name[c.start_connector]['vr']}")
-    for s in signals:
-        comp, var = s.split(".")
-        lines.append(f"record {comp} {models[comp].by_name[var]['vr']}")
-    lines.append(f"run 0.0 {h!r} {n}")
-    return "\n".join(lines) + "\n"

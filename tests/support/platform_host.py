@@ -1,4 +1,4 @@
-"""The C host tests/support/platform_host.c on every platform the native FMUs ship: compile it, write its plans,
+"""The C host hosts/platform_host.c on every platform the native FMUs ship: compile it, write its plans,
 run it (natively, under wine or under qemu-aarch64) and read what it prints.
 
     host = Host.build(P.by_name("x86-windows"), tmp)        # or None when a tool is missing (`missing`)
@@ -19,8 +19,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from fmus.native import platforms as P
+from hosts.native_host import HOST_SOURCE
 
-SOURCE = Path(__file__).with_name("platform_host.c")
+SOURCE = HOST_SOURCE
 WARNINGS = ("-Wall", "-Wextra", "-Werror")
 #: Where qemu-aarch64 finds the aarch64 loader and libc (Debian's libc6-arm64-cross).
 AARCH64_SYSROOT = Path("/usr/aarch64-linux-gnu")

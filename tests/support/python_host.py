@@ -77,7 +77,7 @@ def probe(fmu_dir, ssp, work):
         return True
 
     def simulate_ssp():
-        from fmpy.ssp.simulation import simulate_ssp  # tests/support/masters.py:run_simulate_ssp
+        from fmpy.ssp.simulation import simulate_ssp  # hosts/masters.py:run_simulate_ssp
         from fmpy.ssp.ssd import Parameter, ParameterSet
         ps = ParameterSet(parameters=[Parameter(name="Road.profile", type="Integer", value=1)])
         res = simulate_ssp(str(ssp), stop_time=0.0995, step_size=1e-3, parameter_set=ps)

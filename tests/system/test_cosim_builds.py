@@ -6,7 +6,7 @@ build, 0.5 s of the bump and of the random road at h = 1 ms, every Real output w
 """
 import pytest
 
-from tests.support import masters as M
+import hosts as M
 from tests.system.test_third_party import H, SCENARIOS, T, assert_same
 
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from cosim.master import Master
-from tests.support import masters
+import hosts as masters
 from cosim.ssp import PLAIN_CONNECTIONS, read_ssp
 from hers_fmu.road import Road, RoadParams
 from hers_fmu.simulate import simulate

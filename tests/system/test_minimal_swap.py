@@ -36,7 +36,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from tests.support import masters as M
+import hosts as M
 from cosim.cli import main as cli
 from cosim.contract import LAW_NEEDS, MINIMAL_CONTRACT, ContractError, Coupling, CouplingWarning
 from cosim.master import FmuCache, Master

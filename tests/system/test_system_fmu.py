@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support import masters as M
+import hosts as M
 
 ROOT = Path(__file__).resolve().parents[2]
 M.defuse_pythonfmu_exit()

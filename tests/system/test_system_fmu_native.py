@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support import masters as M
+import hosts as M
 from tests.system.test_system_fmu import OUTPUTS, SCENARIOS, H, N, T, _agreement, _container_values, jacobi_runs
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -3,7 +3,7 @@
 Ecos (ecospy), libcosim (libcosimpy) and fmpy.ssp.simulation.simulate_ssp are all fixed-step Jacobi
 masters. Each is compared with `cosim.master.Master(..., algorithm="jacobi")` on the same SSP, the
 same scenario (0.5 s at h = 1 ms, NPC control, bump and random road) and the same parameters. Each
-master sets the parameters its own way (tests/support/masters.py). Rows are aligned on the step index k
+master sets the parameters its own way (hosts/masters.py). Rows are aligned on the step index k
 (t_k = k h), not on the masters' time stamps.
 
 Tolerance: for every Real output s, max_k |s_master(t_k) - s_cosim(t_k)| <= 1e-9 * max_k |s_cosim(t_k)|.
@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support import masters as M
+import hosts as M
 
 M.defuse_pythonfmu_exit()
 
@@ -245,7 +245,7 @@ PROXY_SCRIPT = textwrap.dedent("""
     import sys
     sys.path.insert(0, {root!r})
     import numpy as np
-    from tests.support import masters as M
+    import hosts as M
     M.defuse_pythonfmu_exit()
     tr = M.run_ecos({system!r}, {h!r}, {t!r}, {values!r}, signals={signals!r}, pin=True)
     np.savez({out!r}, **tr)
@@ -316,9 +316,9 @@ def fmi3_ssp(native3_fmu_dir):
 @pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
 @pytest.mark.parametrize("scenario", list(SCENARIOS))
 def test_fmpy_runs_the_fmi3_system_bit_for_bit(request, fmi3_ssp, cache, algorithm, scenario):
-    """The FMI 3.0 FMUs through fmpy's FMU3Slave, in cosim's scheme (tests/support/fmi3_loop.py), give cosim's
+    """The FMI 3.0 FMUs through fmpy's FMU3Slave, in cosim's scheme (hosts/fmi3_loop.py), give cosim's
     run of the FMI 2.0 build bit for bit: the same C code behind either API."""
-    from tests.support.fmi3_loop import run_fmi3
+    from hosts.fmi3_loop import run_fmi3
     nat = request.getfixturevalue("native_fmu_dir") / "HersSystem.ssp"
     signals = M.output_signals(nat)
     assert M.output_signals(fmi3_ssp) == signals

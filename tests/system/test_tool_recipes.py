@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support import masters as M
+import hosts as M
 
 FMPY = [sys.executable, "-m", "fmpy.cli"]
 

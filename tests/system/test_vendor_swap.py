@@ -35,7 +35,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 import pytest
 
-from tests.support import masters as M
+import hosts as M
 from cosim.ssp import PLAIN_CONNECTIONS, SSD_NS, write_system_ssp
 from fmpy.validation import validate_fmu
 from tests.fixtures.vendor.build_vendor import build_vendor_fmus

@@ -1,5 +1,5 @@
 """The real-time checks of the native FMUs, shared by tests/fmus/test_native_realtime.py and
-benchmarks/bench_realtime.py: the C host tests/support/rt_host.c (counting libc calls per phase, or timing each
+benchmarks/bench_realtime.py: the C host hosts/rt_host.c (counting libc calls per phase, or timing each
 doStep), its probe library, and the scenarios that drive each model's inputs through its regimes.
 
     host = build_host(tmp)                       # rt_host and rt_probe.so, compiled with gcc
@@ -16,9 +16,11 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-HOST_SOURCE = ROOT / "tests" / "support" / "rt_host.c"
-PROBE_SOURCE = ROOT / "tests" / "support" / "rt_probe.c"
+__all__ = ["Host", "build_host", "Var", "Fmu", "unpack", "plan", "scenarios", "BENCH_PARAMS", "Result", "run",
+           "parse", "PHASES"]
+
+HOST_SOURCE = Path(__file__).with_name("rt_host.c")
+PROBE_SOURCE = Path(__file__).with_name("rt_probe.c")
 PLATFORM = {2: "linux64", 3: "x86_64-linux"}
 TYPE_CODE = {"Real": "R", "Float64": "R", "Integer": "I", "Int32": "I", "Enumeration": "I", "Boolean": "B"}
 PHASES = ("setup", "init", "step", "end", "probe")

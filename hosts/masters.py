@@ -38,7 +38,7 @@ in ``finally``. Ecos, libcosim and fmpy all put their extraction folders there, 
 leaves nothing behind. An Ecos run on a zipped .ssp is unpacked here first, because Ecos leaks
 ``$TMPDIR/ecos_ssp_<uuid>`` for zipped SSPs.
 
-``python tests/support/masters.py bench [--seconds 5] [--reps 3]`` measures the per-step time of every
+``python benchmarks/bench_masters.py [--seconds 5] [--reps 3]`` measures the per-step time of every
 master. Each measurement runs in a fresh process pinned to CPU 0 (docs/fmi-tools.md has the
 numbers).
 """
@@ -48,41 +48,35 @@ import atexit
 import contextlib
 import ctypes
 import gc
-import glob
-import io
 import math
 import os
 import shutil
-import signal
 import stat
 import subprocess
-import sys
 import sysconfig
 import tempfile
 import time
-import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
+# The exit fix for pythonfmu 0.7 lives in cosim.master (every host process cosim runs needs it).
+from cosim.master import defuse_pythonfmu_exit
 
-SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
-SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
-OSP_NS = "http://opensimulationplatform.com/SSP/OSPAnnotations"
+from .sandbox import kill_tree, pinned, scratch_tmpdir
+from .ssp_reader import SSD_NS, open_ssp, output_signals, read_system
+from .ssp_rewrite import observable_ssp, unpack_ssp, with_osp_algorithm
+
 NS = 1_000_000_000  # libcosim time unit: ns
+
 
 #: libpython of this interpreter. The guard of the pythonfmu FMUs loads it into a non-Python host (the ``ecos``
 #: CLI, ``proxyfmu``); preloading it (LD_PRELOAD) is the alternative, and what an unguarded FMU needs.
 LIBPYTHON = os.path.join(sysconfig.get_config_var("LIBDIR") or "", sysconfig.get_config_var("INSTSONAME") or "")
 
 __all__ = ["Trace", "MasterError", "LIBPYTHON", "run_cosim", "run_ecos", "run_libcosim", "run_simulate_ssp",
-           "run_ecos_cli", "read_ecos_csv", "compare", "read_system", "output_signals", "unpack_ssp",
-           "observable_ssp", "with_osp_algorithm", "proxy_ssp", "ecos_binaries", "pinned", "scratch_tmpdir",
-           "thread_affinities", "defuse_pythonfmu_exit", "Sandbox", "fmutool_check"]
+           "run_ecos_cli", "read_ecos_csv", "compare", "ecos_binaries", "defuse_pythonfmu_exit"]
 
 
 class MasterError(RuntimeError):
@@ -114,351 +108,6 @@ class Trace(dict):
         return [k for k in self if k not in ("time", "step", "master_time")]
 
 
-# ------------------------------------------------------------------------------------------------
-# process hygiene
-# ------------------------------------------------------------------------------------------------
-
-# The exit fix for pythonfmu 0.7 lives in cosim.master (every host process cosim runs needs it).
-from cosim.master import defuse_pythonfmu_exit  # noqa: E402,F401
-
-
-def thread_affinities():
-    """``{thread id: CPU list}`` of every thread of this process (from /proc/self/task)."""
-    out = {}
-    for f in glob.glob("/proc/self/task/*/status"):
-        try:
-            with open(f) as fh:
-                for line in fh:
-                    if line.startswith("Cpus_allowed_list"):
-                        out[int(f.split("/")[4])] = line.split()[1]
-        except OSError:  # the thread ended meanwhile
-            pass
-    return out
-
-
-@contextlib.contextmanager
-def pinned(cpus=(0,)):
-    """Pin the calling thread to `cpus` and restore its affinity afterwards, even on error.
-
-    Pin before Ecos steps for the first time. TBB sizes its thread pool from the affinity mask,
-    so under a 1-CPU mask Ecos steps the FMUs sequentially on the calling thread and starts no
-    worker. Then its pythonfmu FMUs do not fight over the GIL (docs/fmi-tools.md). Threads
-    started while pinned inherit the mask, so if Ecos was first used here, no thread stays pinned.
-    """
-    before = os.sched_getaffinity(0)
-    os.sched_setaffinity(0, set(cpus))
-    try:
-        yield
-    finally:
-        os.sched_setaffinity(0, before)
-
-
-@contextlib.contextmanager
-def scratch_tmpdir(prefix="hers_master_"):
-    """A fresh folder used as ``TMPDIR`` (native code) and ``tempfile.tempdir`` (Python) inside the
-    block, removed afterwards. Yields the folder's Path."""
-    path = Path(tempfile.mkdtemp(prefix=prefix))
-    old_env, old_tempdir = os.environ.get("TMPDIR"), tempfile.tempdir
-    os.environ["TMPDIR"] = str(path)
-    tempfile.tempdir = str(path)
-    try:
-        yield path
-    finally:
-        tempfile.tempdir = old_tempdir
-        if old_env is None:
-            os.environ.pop("TMPDIR", None)
-        else:
-            os.environ["TMPDIR"] = old_env
-        shutil.rmtree(path, ignore_errors=True)
-
-
-def _kill_tree(pid):
-    try:
-        import psutil
-    except ImportError:  # pragma: no cover - psutil is a test dependency
-        with contextlib.suppress(ProcessLookupError):
-            os.killpg(pid, signal.SIGKILL)
-        return
-    with contextlib.suppress(psutil.NoSuchProcess):
-        p = psutil.Process(pid)
-        procs = p.children(recursive=True) + [p]
-        for q in procs:
-            with contextlib.suppress(psutil.NoSuchProcess):
-                q.kill()
-        psutil.wait_procs(procs, timeout=5)
-
-
-class Sandbox:
-    """Private working folder, ``TMPDIR`` and process bookkeeping for a test that starts a master.
-
-    Use it as a context manager (the test modules wrap it in a pytest fixture). ``__enter__`` makes
-    ``work/`` the cwd and ``tmp/`` the TMPDIR and ``tempfile.tempdir``. It records the child
-    processes, the thread affinities, and the ``/tmp/ecos_*`` and ``logs/`` entries that already
-    exist. ``__exit__`` runs even if the test failed. It kills the child processes started since
-    (and their children), removes everything inside ``work/`` and ``tmp/`` and restores cwd, TMPDIR
-    and affinity. What it had to remove goes in ``cleaned``. What was still there afterwards goes in
-    ``leftovers``. A check test asserts that ``leftovers`` stays empty.
-    """
-
-    #: global places where Ecos / proxyfmu were seen to leave files
-    GLOBAL_PATTERNS = ("/tmp/ecos_*", "/tmp/HersController_*", "/tmp/QuarterCar_*", "/tmp/Road_*")
-    # (/tmp/<Instance>_<uuid> is proxyfmu's socket file; it ignores TMPDIR)
-
-    def __init__(self, base):
-        self.base = Path(base)
-        self.work, self.tmp = self.base / "work", self.base / "tmp"
-        self.cleaned, self.leftovers = [], []
-
-    @staticmethod
-    def _children():
-        import psutil
-        return {p.pid for p in psutil.Process().children(recursive=True)}
-
-    @staticmethod
-    def _globals():
-        found = set()
-        for pat in Sandbox.GLOBAL_PATTERNS:
-            found.update(glob.glob(pat))
-        for d in (ROOT, ROOT / "tests"):
-            if (d / "logs").exists():
-                found.add(str(d / "logs"))
-        return found
-
-    def __enter__(self):
-        self.work.mkdir(parents=True, exist_ok=True)
-        self.tmp.mkdir(parents=True, exist_ok=True)
-        self._cwd = os.getcwd()
-        self._env = os.environ.get("TMPDIR")
-        self._tempdir = tempfile.tempdir
-        self._children0 = self._children()
-        self._globals0 = self._globals()
-        self._affinity0 = thread_affinities()
-        self._mask0 = os.sched_getaffinity(0)
-        os.chdir(self.work)
-        os.environ["TMPDIR"] = str(self.tmp)
-        tempfile.tempdir = str(self.tmp)
-        return self
-
-    def __exit__(self, *exc):
-        try:
-            for pid in self._children() - self._children0:
-                self.cleaned.append(f"process {pid}")
-                _kill_tree(pid)
-            still = self._children() - self._children0
-            self.leftovers += [f"process {pid} survived SIGKILL" for pid in still]
-            for d in (self.work, self.tmp):
-                for p in sorted(d.iterdir()):
-                    self.cleaned.append(str(p.relative_to(self.base)))
-                    shutil.rmtree(p, ignore_errors=True) if p.is_dir() else p.unlink()
-                self.leftovers += [str(p) for p in d.iterdir()]
-            new = self._globals() - self._globals0
-            self.leftovers += sorted(new)
-            if os.sched_getaffinity(0) != self._mask0:
-                self.leftovers.append(f"affinity {os.sched_getaffinity(0)} instead of {self._mask0}")
-        finally:
-            os.chdir(self._cwd)
-            tempfile.tempdir = self._tempdir
-            if self._env is None:
-                os.environ.pop("TMPDIR", None)
-            else:
-                os.environ["TMPDIR"] = self._env
-            os.sched_setaffinity(0, self._mask0)
-        return False
-
-
-# ------------------------------------------------------------------------------------------------
-# SSP files
-# ------------------------------------------------------------------------------------------------
-
-def _open_ssp(ssp):
-    """(SSD bytes, function(source) -> FMU bytes) for an .ssp archive, an unpacked folder or an .ssd."""
-    ssp = Path(ssp)
-    if ssp.is_dir():
-        base = ssp
-        ssd = (ssp / "SystemStructure.ssd").read_bytes()
-    elif ssp.suffix == ".ssd":
-        base = ssp.parent
-        ssd = ssp.read_bytes()
-    else:
-        with zipfile.ZipFile(ssp) as z:
-            ssd = z.read("SystemStructure.ssd")
-            blobs = {n: z.read(n) for n in z.namelist() if n.endswith(".fmu")}
-        return ssd, lambda src: blobs[src]
-    return ssd, lambda src: (base / src).read_bytes()
-
-
-#: FMI 3.0 variable elements -> the FMI 2.0 type names the helpers here use.
-_FMI3_KINDS = {"Float64": "Real", "Float32": "Real", "Int32": "Integer", "Boolean": "Boolean", "String": "String"}
-
-
-def read_system(ssp):
-    """Components of an SSP: ``{name: {"source": str, "variables": {var: (type, causality)}}}``.
-
-    Reads SystemStructure.ssd and each FMU's modelDescription.xml without unpacking anything to disk.
-    A ``proxyfmu://localhost?file=X`` source is resolved to X.
-    """
-    ssd_bytes, fmu_bytes = _open_ssp(ssp)
-    root = ET.fromstring(ssd_bytes)
-    out = {}
-    for comp in root.iter(f"{{{SSD_NS}}}Component"):
-        src = comp.get("source")
-        file_src = src.split("file=", 1)[1] if src.startswith("proxyfmu://") else src
-        with zipfile.ZipFile(io.BytesIO(fmu_bytes(file_src))) as z:
-            md = ET.fromstring(z.read("modelDescription.xml"))
-        variables = {}
-        for sv in md.iter("ScalarVariable"):
-            kind = next(iter(sv)).tag  # Real | Integer | Boolean | String | Enumeration
-            variables[sv.get("name")] = (kind, sv.get("causality", "local"))
-        if md.get("fmiVersion", "").startswith("3."):  # FMI 3.0: one element per variable, named by its type
-            for sv in md.find("ModelVariables"):
-                kind = _FMI3_KINDS.get(sv.tag, sv.tag)
-                variables[sv.get("name")] = (kind, sv.get("causality", "local"))
-        out[comp.get("name")] = {"source": src, "variables": variables}
-    return out
-
-
-def output_signals(ssp, components=None):
-    """Every Real output as ``"Component.variable"``, in SSD and modelDescription order."""
-    system = ssp if isinstance(ssp, dict) else read_system(ssp)
-    return [f"{c}.{v}" for c, info in system.items() if components is None or c in components
-            for v, (kind, causality) in info["variables"].items() if kind == "Real" and causality == "output"]
-
-
-def unpack_ssp(ssp, dest):
-    """Unpack an .ssp archive into folder `dest` and return it (a folder is copied)."""
-    dest = Path(dest)
-    if Path(ssp).is_dir():
-        shutil.copytree(ssp, dest, dirs_exist_ok=True)
-    else:
-        with zipfile.ZipFile(ssp) as z:
-            z.extractall(dest)
-    return dest
-
-
-def _write_ssp_like(src, ssd_xml, dest):
-    """Write `ssd_xml` with the FMUs of `src`: an .ssp if `dest` ends in .ssp, else a folder."""
-    dest = Path(dest)
-    if dest.suffix == ".ssp":
-        ssd_bytes, fmu_bytes = _open_ssp(src)
-        root = ET.fromstring(ssd_bytes)
-        with zipfile.ZipFile(dest, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("SystemStructure.ssd", ssd_xml)
-            for comp in root.iter(f"{{{SSD_NS}}}Component"):
-                s = comp.get("source")
-                s = s.split("file=", 1)[1] if s.startswith("proxyfmu://") else s
-                if s not in z.namelist():
-                    z.writestr(s, fmu_bytes(s))
-        return dest
-    unpack_ssp(src, dest)
-    (dest / "SystemStructure.ssd").write_bytes(ssd_xml)
-    return dest
-
-
-def _ssd_tree(ssp):
-    ET.register_namespace("ssd", SSD_NS)  # Ecos needs these prefixes literally (pugixml by name)
-    ET.register_namespace("ssc", SSC_NS)
-    ET.register_namespace("osp", OSP_NS)
-    ssd_bytes, _ = _open_ssp(ssp)
-    return ET.ElementTree(ET.fromstring(ssd_bytes))
-
-
-def _to_bytes(tree):
-    ET.indent(tree.getroot())
-    return ET.tostring(tree.getroot(), encoding="UTF-8", xml_declaration=True)
-
-
-def observable_ssp(ssp, dest, signals=None):
-    """A copy of `ssp` that declares each output in `signals` (default: every Real output) as an
-    unconnected SSD connector.
-
-    simulate_ssp records connectors only, and our SSD declares only the connected ones. So
-    ``QuarterCar.z2ddot`` is not in simulate_ssp's result unless it is declared. Components,
-    sources and connections stay as they are.
-    """
-    system = read_system(ssp)
-    signals = output_signals(system) if signals is None else signals
-    tree = _ssd_tree(ssp)
-    for comp in tree.getroot().iter(f"{{{SSD_NS}}}Component"):
-        name = comp.get("name")
-        conns = comp.find(f"{{{SSD_NS}}}Connectors")
-        if conns is None:
-            conns = ET.SubElement(comp, f"{{{SSD_NS}}}Connectors")
-        have = {c.get("name") for c in conns}
-        for sig in signals:
-            c, v = sig.split(".", 1)
-            if c == name and v not in have:
-                el = ET.SubElement(conns, f"{{{SSD_NS}}}Connector", name=v, kind="output")
-                ET.SubElement(el, f"{{{SSC_NS}}}Real")
-    return _write_ssp_like(ssp, _to_bytes(tree), dest)
-
-
-def with_osp_algorithm(ssp, dest, step, workers=0):
-    """An unpacked copy of `ssp` whose DefaultExperiment carries libcosim's OSP annotation
-    ``<osp:FixedStepAlgorithm baseStepSize=step numWorkerThreads=workers/>``.
-
-    This is the only way to set libcosim's worker threads from an SSP. ``numWorkerThreads="0"``
-    steps the FMUs on the calling thread. ``xmlns:osp`` goes on the root element: libcosim fails
-    on an ``xmlns`` attribute on osp:Algorithm itself. Open the result with
-    ``CosimExecution.from_ssp_file(path)`` *without* a step size, which would replace the annotated
-    algorithm.
-    """
-    tree = _ssd_tree(ssp)
-    root = tree.getroot()
-    de = root.find(f"{{{SSD_NS}}}DefaultExperiment")
-    if de is None:
-        de = ET.SubElement(root, f"{{{SSD_NS}}}DefaultExperiment", startTime="0")
-    for old in de.findall(f"{{{SSD_NS}}}Annotations"):
-        de.remove(old)
-    anns = ET.SubElement(de, f"{{{SSD_NS}}}Annotations")
-    ann = ET.SubElement(anns, f"{{{SSC_NS}}}Annotation", type="com.opensimulationplatform")
-    alg = ET.SubElement(ann, f"{{{OSP_NS}}}Algorithm")
-    ET.SubElement(alg, f"{{{OSP_NS}}}FixedStepAlgorithm", baseStepSize=repr(float(step)),
-                  numWorkerThreads=str(int(workers)))
-    return _write_ssp_like(ssp, _to_bytes(tree), dest)
-
-
-SSV_NS = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
-
-
-def with_parameter_set(ssp, dest, values, name="scenario"):
-    """A copy of `ssp` with `values` (``{component: {variable: value}}``) as inline SSP 1.0
-    ParameterBindings, one ``ssv:ParameterSet`` named `name` per component.
-
-    Who reads them (measured): the ecos CLI with ``--parameterSet NAME`` and ecospy with
-    ``init(parameter_set=NAME)``; libcosim applies the first binding of each component by itself;
-    fmpy's simulate_ssp ignores them. Ecos needs the ``ssd:``/``ssv:`` prefixes literally.
-    """
-    ET.register_namespace("ssv", SSV_NS)
-    system = read_system(ssp)
-    tree = _ssd_tree(ssp)
-    for comp in tree.getroot().iter(f"{{{SSD_NS}}}Component"):
-        vs = values.get(comp.get("name"))
-        if not vs:
-            continue
-        pbs = ET.SubElement(comp, f"{{{SSD_NS}}}ParameterBindings")
-        pv = ET.SubElement(ET.SubElement(pbs, f"{{{SSD_NS}}}ParameterBinding"), f"{{{SSD_NS}}}ParameterValues")
-        ps = ET.SubElement(pv, f"{{{SSV_NS}}}ParameterSet", version="1.0", name=name)
-        params = ET.SubElement(ps, f"{{{SSV_NS}}}Parameters")
-        for var, value in vs.items():
-            kind = system[comp.get("name")]["variables"][var][0]
-            kind = "Integer" if kind == "Enumeration" else kind
-            text = {"Real": repr(float(value)), "Integer": str(int(value)),
-                    "Boolean": "true" if value else "false", "String": str(value)}[kind]
-            p = ET.SubElement(params, f"{{{SSV_NS}}}Parameter", name=var)
-            ET.SubElement(p, f"{{{SSV_NS}}}{kind}", value=text)
-    return _write_ssp_like(ssp, _to_bytes(tree), dest)
-
-
-def proxy_ssp(ssp, dest, components):
-    """An unpacked copy of `ssp` whose `components` are loaded by Ecos through ``proxyfmu`` (a
-    separate process): ``source="proxyfmu://localhost?file=resources/X.fmu"``."""
-    tree = _ssd_tree(ssp)
-    for comp in tree.getroot().iter(f"{{{SSD_NS}}}Component"):
-        if comp.get("name") in components and not comp.get("source").startswith("proxyfmu://"):
-            comp.set("source", f"proxyfmu://localhost?file={comp.get('source')}")
-    return _write_ssp_like(ssp, _to_bytes(tree), dest)
-
-
 def ecos_binaries(dest):
     """Copy the ``ecos`` CLI and ``proxyfmu`` out of the ecospy wheel into `dest` and make them
     executable. The wheel ships them without the x bit, and site-packages stays untouched.
@@ -474,6 +123,7 @@ def ecos_binaries(dest):
         (dest / name).chmod((dest / name).stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
         out[name] = dest / name
     return out
+
 
 
 # ------------------------------------------------------------------------------------------------
@@ -508,6 +158,15 @@ def _check_signals(system, signals):
         kind, causality = system.get(c, {}).get("variables", {}).get(v, (None, None))
         if kind != "Real" or causality != "output":
             raise KeyError(f"{s} is not a Real output of the system (only outputs are comparable across masters)")
+
+
+def _prepare(ssp, step, stop_time, start_time, values, signals):
+    """(steps, signals, typed values) of a run of `ssp`, checked: every output if `signals` is None."""
+    n = _n_steps(step, stop_time, start_time)
+    system = read_system(ssp)
+    signals = output_signals(system) if signals is None else list(signals)
+    _check_signals(system, signals)
+    return n, signals, _typed_values(system, values)
 
 
 def _trace(master, steps, t0, h, master_time, columns, signals, us, wall, cpu=None):
@@ -575,11 +234,7 @@ def run_ecos(ssp, step, stop_time, values=None, signals=None, start_time=0.0, pi
     raises `MasterError`. ``record=False`` records nothing, for timing only.
     """
     w0 = time.perf_counter()
-    n = _n_steps(step, stop_time, start_time)
-    system = read_system(ssp)
-    signals = output_signals(system) if signals is None else list(signals)
-    _check_signals(system, signals)
-    typed = _typed_values(system, values)
+    n, signals, typed = _prepare(ssp, step, stop_time, start_time, values, signals)
     with contextlib.ExitStack() as stack:
         tmp = stack.enter_context(scratch_tmpdir("hers_ecos_"))
         src = Path(ssp)
@@ -682,11 +337,7 @@ def run_libcosim(ssp, step, stop_time, values=None, signals=None, start_time=0.0
     if start_time != 0.0:
         raise ValueError("run_libcosim supports start_time = 0 only (libcosimpy takes the SSD's start time)")
     w0 = time.perf_counter()
-    n = _n_steps(step, stop_time, start_time)
-    system = read_system(ssp)
-    signals = output_signals(system) if signals is None else list(signals)
-    _check_signals(system, signals)
-    typed = _typed_values(system, values)
+    n, signals, typed = _prepare(ssp, step, stop_time, start_time, values, signals)
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -797,19 +448,16 @@ def run_simulate_ssp(ssp, step, stop_time, values=None, signals=None, start_time
     (`_simulate_ssp_initial_exchange`); unmodified simulate_ssp feeds 0.0 there.
     """
     w0, c0 = time.perf_counter(), time.process_time()
-    n = _n_steps(step, stop_time, start_time)
-    system = read_system(ssp)
-    signals = output_signals(system) if signals is None else list(signals)
-    _check_signals(system, signals)
+    n, signals, typed = _prepare(ssp, step, stop_time, start_time, values, signals)
     from fmpy.ssp.simulation import simulate_ssp
     from fmpy.ssp.ssd import Parameter, ParameterSet
 
-    params = [Parameter(name=f"{c}.{v}", type=kind, value=value) for c, v, kind, value in _typed_values(system, values)]
+    params = [Parameter(name=f"{c}.{v}", type=kind, value=value) for c, v, kind, value in typed]
     with scratch_tmpdir("hers_fmpyssp_") as tmp:  # simulate_ssp leaks its extraction dirs when it raises
         src = Path(ssp)
         if src.is_dir():
             raise ValueError("simulate_ssp needs an .ssp archive")
-        ssd_bytes, _ = _open_ssp(src)
+        ssd_bytes, _ = open_ssp(src)
         declared = {f"{c.get('name')}.{k.get('name')}" for c in ET.fromstring(ssd_bytes).iter(f"{{{SSD_NS}}}Component")
                     for k in c.iter(f"{{{SSD_NS}}}Connector")}
         if not set(signals) <= declared:
@@ -864,12 +512,12 @@ def run_ecos_cli(system, step, stop_time, workdir, bindir, preload=True, pin=Tru
     try:
         out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
-        _kill_tree(proc.pid)
+        kill_tree(proc.pid)
         out, err = proc.communicate()
         raise MasterError(f"ecos CLI timed out after {timeout} s: {' '.join(cmd)}")
     finally:
         if proc.poll() is None:
-            _kill_tree(proc.pid)
+            kill_tree(proc.pid)
         leftovers = sorted(p.name for p in tmp.iterdir()) if tmp.exists() else []
         shutil.rmtree(tmp, ignore_errors=True)
     csv = workdir / f"{Path(system).stem if Path(system).suffix == '.ssp' else Path(system).name}.csv"
@@ -893,19 +541,6 @@ def read_ecos_csv(path, step, start_time=0.0):
     return _trace("ecos-cli", k, start_time, step, t, np.column_stack(cols), names, None, 0.0)
 
 
-_FMUTOOL = ("import sys; from fmu_manipulation_toolbox.cli.fmutool import fmutool; "
-            "sys.argv[0] = 'fmutool'; sys.exit(fmutool())")
-
-
-def fmutool_check(fmu, cwd, timeout=120):
-    """Run ``fmutool -input FMU -check`` (fmu-manipulation-toolbox) in `cwd` and return (returncode,
-    combined output). It is the console script's entry point run with this interpreter, so no PATH
-    lookup is needed."""
-    proc = subprocess.run([sys.executable, "-c", _FMUTOOL, "-input", str(fmu), "-check"], cwd=cwd,
-                          capture_output=True, text=True, timeout=timeout)
-    return proc.returncode, proc.stdout + proc.stderr
-
-
 # ------------------------------------------------------------------------------------------------
 # comparison
 # ------------------------------------------------------------------------------------------------
@@ -926,120 +561,3 @@ def compare(a, b, signals=None):
         out[s] = (float(np.max(np.abs(x - y))), float(np.max(np.abs(y))))
     return out
 
-
-# ------------------------------------------------------------------------------------------------
-# benchmark: python tests/support/masters.py bench
-# ------------------------------------------------------------------------------------------------
-
-BENCH_VALUES = {"Road": {"profile": 2}, "HersController": {"controller": 1}}
-#: What the benchmark records (where a master records): the 18 outputs of the paper's quantities.
-BENCH_SIGNALS = ["Road.q", "Road.qdot"] + [f"QuarterCar.{n}" for n in (
-    "z2", "z1", "z2dot", "z1dot", "z2ddot", "z1ddot", "fd", "vd", "F_tire")] + [f"HersController.{n}" for n in (
-    "F", "I", "P_net", "P_mech", "P_elec", "dF_dvd", "F_0")]
-
-
-def _bench_one(master, ssp, seconds, h=1e-3):
-    """(wall, CPU) us/step of one master on `ssp` (random road, NPC), in this process.
-
-    CPU is the process time of all threads (for the ecos CLI: of the child, via wait4)."""
-    sig, n = BENCH_SIGNALS, round(seconds / h)
-    runs = {
-        "cosim-jacobi": lambda: run_cosim(ssp, h, seconds, BENCH_VALUES, sig, algorithm="jacobi"),
-        "cosim-gauss-seidel": lambda: run_cosim(ssp, h, seconds, BENCH_VALUES, sig, algorithm="gauss-seidel"),
-        "simulate_ssp": lambda: run_simulate_ssp(ssp, h, seconds, BENCH_VALUES, sig),
-        "ecos-record": lambda: run_ecos(ssp, h, seconds, BENCH_VALUES, sig, pin=False),
-        "ecos-norecord": lambda: run_ecos(ssp, h, seconds, BENCH_VALUES, sig, pin=False, record=False),
-        "libcosim-record": lambda: run_libcosim(ssp, h, seconds, BENCH_VALUES, sig),
-        "libcosim-norecord": lambda: run_libcosim(ssp, h, seconds, BENCH_VALUES, sig, record=False),
-        "libcosim-w0-record": lambda: run_libcosim(ssp, h, seconds, BENCH_VALUES, sig, workers=0),
-        "libcosim-w0-norecord": lambda: run_libcosim(ssp, h, seconds, BENCH_VALUES, sig, workers=0, record=False),
-    }
-    if master in runs:  # the process is pinned (or not) by the caller, hence pin=False above
-        tr = runs[master]()
-        return tr.us_per_step, tr.cpu_us_per_step
-    if master == "ecos-cli":  # whole run: start-up, loading and the CSV of every variable included
-        work = Path(tempfile.mkdtemp(prefix="hers_bench_cli_"))
-        try:
-            bins = ecos_binaries(work / "bin")
-            system = with_parameter_set(ssp, work / "HersSystem", BENCH_VALUES, name="bench")
-            c0 = os.times()
-            run = run_ecos_cli(system, h, seconds, work / "run", bins["ecos"].parent, pin=False,
-                               extra=("--parameterSet", "bench"))
-            c1 = os.times()
-            if run.returncode:
-                raise MasterError(f"ecos CLI failed: {run.stderr[-500:]}")
-            cpu = (c1.children_user + c1.children_system - c0.children_user - c0.children_system)
-            return run.wall_s / n * 1e6, cpu / n * 1e6
-        finally:
-            shutil.rmtree(work, ignore_errors=True)
-    if master == "monolithic":
-        from hers_fmu.road import Road, RoadParams
-        from hers_fmu.simulate import simulate
-
-        t0, c0 = time.perf_counter(), time.process_time()
-        simulate(Road(RoadParams(profile="random")), seconds, h, law="npc", mode="sampled", h_int=5e-4)
-        return (time.perf_counter() - t0) / n * 1e6, (time.process_time() - c0) / n * 1e6
-    raise ValueError(master)
-
-
-BENCH_MASTERS = ("cosim-jacobi", "cosim-gauss-seidel", "simulate_ssp", "ecos-record", "ecos-norecord",
-                 "ecos-cli", "libcosim-record", "libcosim-norecord", "libcosim-w0-record", "libcosim-w0-norecord",
-                 "monolithic")
-
-
-def _bench_main(argv):
-    """Per-step cost of every master on HersSystem: 5 s random road, NPC, h = 1 ms."""
-    import argparse
-    import statistics
-
-    ap = argparse.ArgumentParser(prog="python tests/support/masters.py bench", description=_bench_main.__doc__)
-    ap.add_argument("--seconds", type=float, default=5.0, help="simulated time [s] (default 5)")
-    ap.add_argument("--reps", type=int, default=3, help="fresh processes per master (default 3)")
-    ap.add_argument("--unpinned", action="store_true", help="also measure without pinning")
-    ap.add_argument("--masters", nargs="*", default=list(BENCH_MASTERS))
-    ap.add_argument("--one", nargs=2, metavar=("MASTER", "SSP"), help=argparse.SUPPRESS)
-    ap.add_argument("--pin", action="store_true", help=argparse.SUPPRESS)
-    args = ap.parse_args(argv)
-    defuse_pythonfmu_exit()
-    if args.one:
-        if args.pin:
-            os.sched_setaffinity(0, {0})  # before any master starts: the whole process on CPU 0
-        with scratch_tmpdir("hers_bench_"):
-            wall, cpu = _bench_one(args.one[0], args.one[1], args.seconds)
-        print(f"{wall:.3f} {cpu:.3f}")
-        return 0
-    with tempfile.TemporaryDirectory(prefix="hers_bench_") as d:
-        r = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--out", d], capture_output=True, text=True)
-        if r.returncode:
-            print(r.stderr, file=sys.stderr)
-            return 1
-        ssp = str(Path(d) / "HersSystem.ssp")
-        print(f"h = 1 ms, {args.seconds:g} s random road (profile 2), NPC; median of {args.reps} fresh processes; "
-              f"load average at start {os.getloadavg()[0]:.2f}")
-        cols = ["wall pinned", "CPU pinned"] + (["wall unpinned", "CPU unpinned"] if args.unpinned else [])
-        print(f"{'master':22s} " + " ".join(f"{c:>13s}" for c in cols) + "   [us/step]")
-        for m in args.masters:
-            row = []
-            for pin in (True, False) if args.unpinned else (True,):
-                walls, cpus = [], []
-                for _ in range(args.reps):
-                    cmd = [sys.executable, __file__, "bench", "--one", m, ssp, "--seconds", str(args.seconds)]
-                    out = subprocess.run(cmd + (["--pin"] if pin else []), capture_output=True, text=True)
-                    try:
-                        w, c = map(float, out.stdout.split()[-2:])
-                    except ValueError:
-                        print(f"{m}: failed: {out.stderr[-500:]}", file=sys.stderr)
-                        break
-                    walls.append(w)
-                    cpus.append(c)
-                row += [statistics.median(walls) if walls else float("nan"),
-                        statistics.median(cpus) if cpus else float("nan")]
-            print(f"{m:22s} " + " ".join(f"{v:13.1f}" for v in row))
-        print(f"load average at end {os.getloadavg()[0]:.2f}")
-    return 0
-
-
-if __name__ == "__main__":
-    if len(sys.argv) > 1 and sys.argv[1] == "bench":
-        sys.exit(_bench_main(sys.argv[2:]))
-    print(__doc__)

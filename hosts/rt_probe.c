@@ -1,9 +1,10 @@
 /*
- * rt_probe.c - a shared library that calls, once each, every libc function tests/support/rt_host.c counts.
+ * rt_probe.c - a shared library that calls, once each, every libc function hosts/rt_host.c counts.
  *
  * rt_host dlopens it like an FMU (RTLD_LOCAL) and calls rt_probe() in its "probe" phase: a count of 0 there
  * would mean a wrapper is not what a loaded library's reference resolves to, so a 0 in the step phase of an
- * FMU would prove nothing.  Compile with -O0 -fno-builtin (and link -lm), so that each call stays the call it is written as.
+ * FMU would prove nothing.  Compile with -O0 -fno-builtin (and link -lm), so that each call stays the call it is
+ * written as.
  */
 #define _GNU_SOURCE
 #include <fcntl.h>

@@ -6,8 +6,8 @@ initialization (enterInitializationMode, then exitInitializationMode in stepping
 inputs set first), the same stepping order (Gauss-Seidel: units with inputs in connection order, sources
 last; Jacobi: every input from the outputs at t_k), t_k = t0 + k h, row k = the outputs at t_k. So its
 trace is comparable bit for bit with cosim's run of the FMI 2.0 build (tests/system/test_third_party.py).
-It is a test helper, not a master: no recording beyond Float64 outputs, no fault handling but fmpy's
-exception on a failed call.
+It is a helper of the tests and benchmarks, not a master: no recording beyond Float64 outputs, no fault
+handling but fmpy's exception on a failed call.
 """
 import time
 

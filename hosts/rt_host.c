@@ -10,7 +10,7 @@
  *     init   fmi2Instantiate / fmi3InstantiateCoSimulation up to the end of exitInitializationMode
  *     step   after initialization, before terminate: the sets, doSteps, gets (expected: libm and memcpy only)
  *     end    terminate and freeInstance
- *     probe  rt_probe() of tests/support/rt_probe.c (a dlopened library that calls each function once), which
+ *     probe  rt_probe() of hosts/rt_probe.c (a dlopened library that calls each function once), which
  *            shows that every wrapper is reached from a library loaded like the FMU
  * The FMI 2.0 allocateMemory / freeMemory callbacks count their calls too.  With `mode time` the host takes
  * clock_gettime(CLOCK_MONOTONIC) around each doStep into an array allocated before the run and prints the
@@ -59,15 +59,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "fmi2Functions.h"
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wstrict-prototypes"
-#endif
-#include "fmi3Functions.h"
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include "fmi2FunctionTypes.h"
+#include "fmi3FunctionTypes.h"
+#include "fmu_loader.h"
 
 /* ------------------------------------------------------------------------------------------ counting */
 enum { PH_SETUP, PH_INIT, PH_STEP, PH_END, PH_PROBE, N_PHASES };
@@ -155,326 +149,120 @@ void *aligned_alloc(size_t align, size_t n) {
     return __libc_memalign(align, n);
 }
 
+/* one wrapper a line: `WRAP(ret, name, (parameters), (arguments))` declares real_name, glibc's definition, and
+ * defines name, which counts the call and forwards it */
+#define WRAP(ret, name, params, args) \
+    NEXT(ret, name, params);          \
+    ret name params {                 \
+        HIT(name);                    \
+        return real_##name args;      \
+    }
+/* a variadic one, forwarded to the va_list function `via` */
+#define WRAP_VA(name, via, params, last, args) \
+    int name params {                          \
+        va_list ap;                            \
+        int r;                                 \
+        HIT(name);                             \
+        va_start(ap, last);                    \
+        r = real_##via args;                   \
+        va_end(ap);                            \
+        return r;                              \
+    }
+#define WRAP_VOID(name, params, args) \
+    NEXT(void, name, params);         \
+    void name params {                \
+        HIT(name);                    \
+        real_##name args;             \
+    }
+
 /* ---- stdio */
-NEXT(FILE *, fopen, (const char *, const char *));
-NEXT(FILE *, fdopen, (int, const char *));
-NEXT(FILE *, freopen, (const char *, const char *, FILE *));
-NEXT(int, fclose, (FILE *));
-NEXT(size_t, fread, (void *, size_t, size_t, FILE *));
-NEXT(size_t, fwrite, (const void *, size_t, size_t, FILE *));
-NEXT(char *, fgets, (char *, int, FILE *));
-NEXT(int, fputs, (const char *, FILE *));
-NEXT(int, fputc, (int, FILE *));
-NEXT(int, putchar, (int));
-NEXT(int, puts, (const char *));
-NEXT(int, vprintf, (const char *, va_list));
-NEXT(int, vfprintf, (FILE *, const char *, va_list));
-NEXT(int, fflush, (FILE *));
-NEXT(int, fseek, (FILE *, long, int));
-NEXT(long, ftell, (FILE *));
-NEXT(void, perror, (const char *));
+WRAP(FILE *, fopen, (const char *path, const char *mode), (path, mode))
+WRAP(FILE *, fdopen, (int fd, const char *mode), (fd, mode))
+WRAP(FILE *, freopen, (const char *path, const char *mode, FILE *f), (path, mode, f))
+WRAP(int, fclose, (FILE *f), (f))
+WRAP(size_t, fread, (void *p, size_t size, size_t n, FILE *f), (p, size, n, f))
+WRAP(size_t, fwrite, (const void *p, size_t size, size_t n, FILE *f), (p, size, n, f))
+WRAP(char *, fgets, (char *s, int n, FILE *f), (s, n, f))
+WRAP(int, fputs, (const char *s, FILE *f), (s, f))
+WRAP(int, fputc, (int c, FILE *f), (c, f))
+WRAP(int, putchar, (int c), (c))
+WRAP(int, puts, (const char *s), (s))
+WRAP(int, vprintf, (const char *fmt, va_list ap), (fmt, ap))
+WRAP(int, vfprintf, (FILE *f, const char *fmt, va_list ap), (f, fmt, ap))
+WRAP(int, fflush, (FILE *f), (f))
+WRAP(int, fseek, (FILE *f, long off, int whence), (f, off, whence))
+WRAP(long, ftell, (FILE *f), (f))
+WRAP_VOID(perror, (const char *s), (s))
+WRAP_VA(printf, vprintf, (const char *fmt, ...), fmt, (fmt, ap))
+WRAP_VA(fprintf, vfprintf, (FILE *f, const char *fmt, ...), fmt, (f, fmt, ap))
 
-FILE *fopen(const char *path, const char *mode) {
-    HIT(fopen);
-    return real_fopen(path, mode);
-}
-FILE *fdopen(int fd, const char *mode) {
-    HIT(fdopen);
-    return real_fdopen(fd, mode);
-}
-FILE *freopen(const char *path, const char *mode, FILE *f) {
-    HIT(freopen);
-    return real_freopen(path, mode, f);
-}
-int fclose(FILE *f) {
-    HIT(fclose);
-    return real_fclose(f);
-}
-size_t fread(void *p, size_t size, size_t n, FILE *f) {
-    HIT(fread);
-    return real_fread(p, size, n, f);
-}
-size_t fwrite(const void *p, size_t size, size_t n, FILE *f) {
-    HIT(fwrite);
-    return real_fwrite(p, size, n, f);
-}
-char *fgets(char *s, int n, FILE *f) {
-    HIT(fgets);
-    return real_fgets(s, n, f);
-}
-int fputs(const char *s, FILE *f) {
-    HIT(fputs);
-    return real_fputs(s, f);
-}
-int fputc(int c, FILE *f) {
-    HIT(fputc);
-    return real_fputc(c, f);
-}
-int putchar(int c) {
-    HIT(putchar);
-    return real_putchar(c);
-}
-int puts(const char *s) {
-    HIT(puts);
-    return real_puts(s);
-}
-int printf(const char *fmt, ...) {
-    va_list ap;
-    int r;
-    HIT(printf);
-    va_start(ap, fmt);
-    r = real_vprintf(fmt, ap);
-    va_end(ap);
-    return r;
-}
-int fprintf(FILE *f, const char *fmt, ...) {
-    va_list ap;
-    int r;
-    HIT(fprintf);
-    va_start(ap, fmt);
-    r = real_vfprintf(f, fmt, ap);
-    va_end(ap);
-    return r;
-}
-int vprintf(const char *fmt, va_list ap) {
-    HIT(vprintf);
-    return real_vprintf(fmt, ap);
-}
-int vfprintf(FILE *f, const char *fmt, va_list ap) {
-    HIT(vfprintf);
-    return real_vfprintf(f, fmt, ap);
-}
-int fflush(FILE *f) {
-    HIT(fflush);
-    return real_fflush(f);
-}
-int fseek(FILE *f, long off, int whence) {
-    HIT(fseek);
-    return real_fseek(f, off, whence);
-}
-long ftell(FILE *f) {
-    HIT(ftell);
-    return real_ftell(f);
-}
-void perror(const char *s) {
-    HIT(perror);
-    real_perror(s);
-}
-
-/* ---- POSIX file descriptors */
-NEXT(int, open, (const char *, int, ...));
-NEXT(int, open64, (const char *, int, ...));
+/* ---- POSIX file descriptors: open's third argument, the mode, is there only when a file may be created */
+#define WRAP_OPEN(name, params, args)                                                   \
+    NEXT(int, name, (const char *, int, ...));                                          \
+    int name params {                                                                   \
+        va_list ap;                                                                     \
+        mode_t m;                                                                       \
+        HIT(name);                                                                      \
+        va_start(ap, flags);                                                            \
+        m = (flags & (O_CREAT | O_TMPFILE)) ? (mode_t)va_arg(ap, unsigned int) : 0;     \
+        va_end(ap);                                                                     \
+        return real_##name args;                                                        \
+    }
+WRAP_OPEN(open, (const char *path, int flags, ...), (path, flags, m))
+WRAP_OPEN(open64, (const char *path, int flags, ...), (path, flags, m))
 NEXT(int, openat, (int, const char *, int, ...));
-NEXT(int, close, (int));
-NEXT(ssize_t, read, (int, void *, size_t));
-NEXT(ssize_t, write, (int, const void *, size_t));
-NEXT(off_t, lseek, (int, off_t, int));
-
-static mode_t mode_arg(int flags, va_list ap) {
-    return (flags & (O_CREAT | O_TMPFILE)) ? (mode_t)va_arg(ap, unsigned int) : 0;
-}
-int open(const char *path, int flags, ...) {
-    va_list ap;
-    mode_t m;
-    HIT(open);
-    va_start(ap, flags);
-    m = mode_arg(flags, ap);
-    va_end(ap);
-    return real_open(path, flags, m);
-}
-int open64(const char *path, int flags, ...) {
-    va_list ap;
-    mode_t m;
-    HIT(open64);
-    va_start(ap, flags);
-    m = mode_arg(flags, ap);
-    va_end(ap);
-    return real_open64(path, flags, m);
-}
 int openat(int dir, const char *path, int flags, ...) {
     va_list ap;
     mode_t m;
     HIT(openat);
     va_start(ap, flags);
-    m = mode_arg(flags, ap);
+    m = (flags & (O_CREAT | O_TMPFILE)) ? (mode_t)va_arg(ap, unsigned int) : 0;
     va_end(ap);
     return real_openat(dir, path, flags, m);
 }
-int close(int fd) {
-    HIT(close);
-    return real_close(fd);
-}
-ssize_t read(int fd, void *p, size_t n) {
-    HIT(read);
-    return real_read(fd, p, n);
-}
-ssize_t write(int fd, const void *p, size_t n) {
-    HIT(write);
-    return real_write(fd, p, n);
-}
-off_t lseek(int fd, off_t off, int whence) {
-    HIT(lseek);
-    return real_lseek(fd, off, whence);
-}
+WRAP(int, close, (int fd), (fd))
+WRAP(ssize_t, read, (int fd, void *p, size_t n), (fd, p, n))
+WRAP(ssize_t, write, (int fd, const void *p, size_t n), (fd, p, n))
+WRAP(off_t, lseek, (int fd, off_t off, int whence), (fd, off, whence))
 
 /* ---- locks */
-NEXT(int, pthread_mutex_lock, (pthread_mutex_t *));
-NEXT(int, pthread_mutex_trylock, (pthread_mutex_t *));
-NEXT(int, pthread_mutex_unlock, (pthread_mutex_t *));
-NEXT(int, pthread_rwlock_rdlock, (pthread_rwlock_t *));
-NEXT(int, pthread_rwlock_wrlock, (pthread_rwlock_t *));
-NEXT(int, pthread_spin_lock, (pthread_spinlock_t *));
-NEXT(int, pthread_once, (pthread_once_t *, void (*)(void)));
-NEXT(int, sem_wait, (sem_t *));
-
-int pthread_mutex_lock(pthread_mutex_t *m) {
-    HIT(pthread_mutex_lock);
-    return real_pthread_mutex_lock(m);
-}
-int pthread_mutex_trylock(pthread_mutex_t *m) {
-    HIT(pthread_mutex_trylock);
-    return real_pthread_mutex_trylock(m);
-}
-int pthread_mutex_unlock(pthread_mutex_t *m) {
-    HIT(pthread_mutex_unlock);
-    return real_pthread_mutex_unlock(m);
-}
-int pthread_rwlock_rdlock(pthread_rwlock_t *l) {
-    HIT(pthread_rwlock_rdlock);
-    return real_pthread_rwlock_rdlock(l);
-}
-int pthread_rwlock_wrlock(pthread_rwlock_t *l) {
-    HIT(pthread_rwlock_wrlock);
-    return real_pthread_rwlock_wrlock(l);
-}
-int pthread_spin_lock(pthread_spinlock_t *l) {
-    HIT(pthread_spin_lock);
-    return real_pthread_spin_lock(l);
-}
-int pthread_once(pthread_once_t *o, void (*init)(void)) {
-    HIT(pthread_once);
-    return real_pthread_once(o, init);
-}
-int sem_wait(sem_t *s) {
-    HIT(sem_wait);
-    return real_sem_wait(s);
-}
+WRAP(int, pthread_mutex_lock, (pthread_mutex_t *m), (m))
+WRAP(int, pthread_mutex_trylock, (pthread_mutex_t *m), (m))
+WRAP(int, pthread_mutex_unlock, (pthread_mutex_t *m), (m))
+WRAP(int, pthread_rwlock_rdlock, (pthread_rwlock_t *l), (l))
+WRAP(int, pthread_rwlock_wrlock, (pthread_rwlock_t *l), (l))
+WRAP(int, pthread_spin_lock, (pthread_spinlock_t *l), (l))
+WRAP(int, pthread_once, (pthread_once_t *o, void (*init)(void)), (o, init))
+WRAP(int, sem_wait, (sem_t *s), (s))
 
 /* ---- locale and environment */
-NEXT(char *, setlocale, (int, const char *));
-NEXT(struct lconv *, localeconv, (void));
-NEXT(locale_t, newlocale, (int, const char *, locale_t));
-NEXT(locale_t, uselocale, (locale_t));
-NEXT(void, freelocale, (locale_t));
-NEXT(char *, nl_langinfo, (nl_item));
-NEXT(char *, getenv, (const char *));
-NEXT(char *, secure_getenv, (const char *));
-
-char *setlocale(int cat, const char *name) {
-    HIT(setlocale);
-    return real_setlocale(cat, name);
-}
-struct lconv *localeconv(void) {
-    HIT(localeconv);
-    return real_localeconv();
-}
-locale_t newlocale(int mask, const char *name, locale_t base) {
-    HIT(newlocale);
-    return real_newlocale(mask, name, base);
-}
-locale_t uselocale(locale_t l) {
-    HIT(uselocale);
-    return real_uselocale(l);
-}
-void freelocale(locale_t l) {
-    HIT(freelocale);
-    real_freelocale(l);
-}
-char *nl_langinfo(nl_item item) {
-    HIT(nl_langinfo);
-    return real_nl_langinfo(item);
-}
-char *getenv(const char *name) {
-    HIT(getenv);
-    return real_getenv(name);
-}
-char *secure_getenv(const char *name) {
-    HIT(secure_getenv);
-    return real_secure_getenv(name);
-}
+WRAP(char *, setlocale, (int cat, const char *name), (cat, name))
+WRAP(struct lconv *, localeconv, (void), ())
+WRAP(locale_t, newlocale, (int mask, const char *name, locale_t base), (mask, name, base))
+WRAP(locale_t, uselocale, (locale_t l), (l))
+WRAP_VOID(freelocale, (locale_t l), (l))
+WRAP(char *, nl_langinfo, (nl_item item), (item))
+WRAP(char *, getenv, (const char *name), (name))
+WRAP(char *, secure_getenv, (const char *name), (name))
 
 /* ---- formatting and parsing numbers (the C library reads LC_NUMERIC's decimal point for these) */
 int __snprintf_chk(char *, size_t, int, size_t, const char *, ...);
 int __vsnprintf_chk(char *, size_t, int, size_t, const char *, va_list);
 int __sprintf_chk(char *, int, size_t, const char *, ...);
 int __vsprintf_chk(char *, int, size_t, const char *, va_list);
-NEXT(int, vsnprintf, (char *, size_t, const char *, va_list));
-NEXT(int, vsprintf, (char *, const char *, va_list));
-NEXT(int, __vsnprintf_chk, (char *, size_t, int, size_t, const char *, va_list));
-NEXT(int, __vsprintf_chk, (char *, int, size_t, const char *, va_list));
-NEXT(double, strtod, (const char *, char **));
-NEXT(long, strtol, (const char *, char **, int));
-
-int snprintf(char *s, size_t n, const char *fmt, ...) {
-    va_list ap;
-    int r;
-    HIT(snprintf);
-    va_start(ap, fmt);
-    r = real_vsnprintf(s, n, fmt, ap);
-    va_end(ap);
-    return r;
-}
-int vsnprintf(char *s, size_t n, const char *fmt, va_list ap) {
-    HIT(vsnprintf);
-    return real_vsnprintf(s, n, fmt, ap);
-}
-int sprintf(char *s, const char *fmt, ...) {
-    va_list ap;
-    int r;
-    HIT(sprintf);
-    va_start(ap, fmt);
-    r = real_vsprintf(s, fmt, ap);
-    va_end(ap);
-    return r;
-}
-int vsprintf(char *s, const char *fmt, va_list ap) {
-    HIT(vsprintf);
-    return real_vsprintf(s, fmt, ap);
-}
-int __snprintf_chk(char *s, size_t n, int flag, size_t slen, const char *fmt, ...) {
-    va_list ap;
-    int r;
-    HIT(__snprintf_chk);
-    va_start(ap, fmt);
-    r = real___vsnprintf_chk(s, n, flag, slen, fmt, ap);
-    va_end(ap);
-    return r;
-}
-int __vsnprintf_chk(char *s, size_t n, int flag, size_t slen, const char *fmt, va_list ap) {
-    HIT(__vsnprintf_chk);
-    return real___vsnprintf_chk(s, n, flag, slen, fmt, ap);
-}
-int __sprintf_chk(char *s, int flag, size_t slen, const char *fmt, ...) {
-    va_list ap;
-    int r;
-    HIT(__sprintf_chk);
-    va_start(ap, fmt);
-    r = real___vsprintf_chk(s, flag, slen, fmt, ap);
-    va_end(ap);
-    return r;
-}
-int __vsprintf_chk(char *s, int flag, size_t slen, const char *fmt, va_list ap) {
-    HIT(__vsprintf_chk);
-    return real___vsprintf_chk(s, flag, slen, fmt, ap);
-}
-double strtod(const char *s, char **end) {
-    HIT(strtod);
-    return real_strtod(s, end);
-}
-long strtol(const char *s, char **end, int base) {
-    HIT(strtol);
-    return real_strtol(s, end, base);
-}
+WRAP(int, vsnprintf, (char *s, size_t n, const char *fmt, va_list ap), (s, n, fmt, ap))
+WRAP(int, vsprintf, (char *s, const char *fmt, va_list ap), (s, fmt, ap))
+WRAP(int, __vsnprintf_chk, (char *s, size_t n, int flag, size_t slen, const char *fmt, va_list ap),
+     (s, n, flag, slen, fmt, ap))
+WRAP(int, __vsprintf_chk, (char *s, int flag, size_t slen, const char *fmt, va_list ap), (s, flag, slen, fmt, ap))
+WRAP_VA(snprintf, vsnprintf, (char *s, size_t n, const char *fmt, ...), fmt, (s, n, fmt, ap))
+WRAP_VA(sprintf, vsprintf, (char *s, const char *fmt, ...), fmt, (s, fmt, ap))
+WRAP_VA(__snprintf_chk, __vsnprintf_chk, (char *s, size_t n, int flag, size_t slen, const char *fmt, ...), fmt,
+        (s, n, flag, slen, fmt, ap))
+WRAP_VA(__sprintf_chk, __vsprintf_chk, (char *s, int flag, size_t slen, const char *fmt, ...), fmt,
+        (s, flag, slen, fmt, ap))
+WRAP(double, strtod, (const char *s, char **end), (s, end))
+WRAP(long, strtol, (const char *s, char **end, int base), (s, end, base))
 int atoi(const char *s) {
     HIT(atoi);
     return (int)real_strtol(s, NULL, 10);
@@ -486,97 +274,24 @@ double atof(const char *s) {
 
 /* ---- memory, strings and libm: the rest of what the FMU binaries import, so that every call they make into
  * the C library is seen (the step path's own calls are among these) */
-NEXT(void *, memcpy, (void *, const void *, size_t));
-NEXT(void *, memmove, (void *, const void *, size_t));
-NEXT(void *, memset, (void *, int, size_t));
-NEXT(void *, memchr, (const void *, int, size_t));
-NEXT(size_t, strlen, (const char *));
-NEXT(char *, strchr, (const char *, int));
-NEXT(int, strcmp, (const char *, const char *));
-NEXT(double, cos, (double));
-NEXT(double, sin, (double));
-NEXT(double, exp, (double));
-NEXT(double, log, (double));
-NEXT(double, sqrt, (double));
-NEXT(double, pow, (double, double));
-NEXT(double, floor, (double));
-NEXT(double, ceil, (double));
-NEXT(double, fabs, (double));
-NEXT(double, frexp, (double, int *));
-NEXT(double, ldexp, (double, int));
-
-void *memcpy(void *d, const void *s, size_t n) {
-    HIT(memcpy);
-    return real_memcpy(d, s, n);
-}
-void *memmove(void *d, const void *s, size_t n) {
-    HIT(memmove);
-    return real_memmove(d, s, n);
-}
-void *memset(void *d, int c, size_t n) {
-    HIT(memset);
-    return real_memset(d, c, n);
-}
-void *memchr(const void *p, int c, size_t n) {
-    HIT(memchr);
-    return real_memchr(p, c, n);
-}
-size_t strlen(const char *s) {
-    HIT(strlen);
-    return real_strlen(s);
-}
-char *strchr(const char *s, int c) {
-    HIT(strchr);
-    return real_strchr(s, c);
-}
-int strcmp(const char *a, const char *b) {
-    HIT(strcmp);
-    return real_strcmp(a, b);
-}
-double cos(double x) {
-    HIT(cos);
-    return real_cos(x);
-}
-double sin(double x) {
-    HIT(sin);
-    return real_sin(x);
-}
-double exp(double x) {
-    HIT(exp);
-    return real_exp(x);
-}
-double log(double x) {
-    HIT(log);
-    return real_log(x);
-}
-double sqrt(double x) {
-    HIT(sqrt);
-    return real_sqrt(x);
-}
-double pow(double x, double y) {
-    HIT(pow);
-    return real_pow(x, y);
-}
-double floor(double x) {
-    HIT(floor);
-    return real_floor(x);
-}
-double ceil(double x) {
-    HIT(ceil);
-    return real_ceil(x);
-}
-double fabs(double x) {
-    HIT(fabs);
-    return real_fabs(x);
-}
-double frexp(double x, int *e) {
-    HIT(frexp);
-    return real_frexp(x, e);
-}
-double ldexp(double x, int e) {
-    HIT(ldexp);
-    return real_ldexp(x, e);
-}
+WRAP(void *, memcpy, (void *d, const void *s, size_t n), (d, s, n))
+WRAP(void *, memmove, (void *d, const void *s, size_t n), (d, s, n))
+WRAP(void *, memset, (void *d, int c, size_t n), (d, c, n))
+WRAP(void *, memchr, (const void *p, int c, size_t n), (p, c, n))
+WRAP(size_t, strlen, (const char *s), (s))
+WRAP(char *, strchr, (const char *s, int c), (s, c))
+WRAP(int, strcmp, (const char *a, const char *b), (a, b))
+WRAP(double, cos, (double x), (x))
+WRAP(double, sin, (double x), (x))
+WRAP(double, exp, (double x), (x))
+WRAP(double, log, (double x), (x))
+WRAP(double, sqrt, (double x), (x))
+WRAP(double, pow, (double x, double y), (x, y))
+WRAP(double, floor, (double x), (x))
+WRAP(double, ceil, (double x), (x))
+WRAP(double, fabs, (double x), (x))
+WRAP(double, frexp, (double x, int *e), (x, e))
+WRAP(double, ldexp, (double x, int e), (x, e))
 
 #define HOST_SIN real_sin /* the host's own sines must not count as the FMU's */
 #define HOST_CEIL real_ceil
@@ -758,52 +473,14 @@ static void fail(const char *call, int status) {
     } while (0)
 
 /* ------------------------------------------------------------------------------------------ the FMU */
-static void *lib;
-
-static void *sym(const char *name) {
-    void *p = dlsym(lib, name);
-    if (p == NULL) die("missing symbol", name);
-    return p;
-}
-#define BIND(var, name) memcpy(&(var), &(void *){sym(name)}, sizeof(var))
-
-typedef struct {
-    fmi2InstantiateTYPE *instantiate;
-    fmi2FreeInstanceTYPE *free_instance;
-    fmi2SetupExperimentTYPE *setup;
-    fmi2EnterInitializationModeTYPE *enter;
-    fmi2ExitInitializationModeTYPE *exit_init;
-    fmi2TerminateTYPE *terminate;
-    fmi2GetRealTYPE *get_real;
-    fmi2GetIntegerTYPE *get_integer;
-    fmi2GetBooleanTYPE *get_boolean;
-    fmi2SetRealTYPE *set_real;
-    fmi2SetIntegerTYPE *set_integer;
-    fmi2SetBooleanTYPE *set_boolean;
-    fmi2DoStepTYPE *do_step;
-    fmi2GetRealStatusTYPE *get_real_status;
-    fmi2GetBooleanStatusTYPE *get_boolean_status;
-    fmi2GetDirectionalDerivativeTYPE *dirder;
-} Api2;
-
-typedef struct {
-    fmi3InstantiateCoSimulationTYPE *instantiate;
-    fmi3FreeInstanceTYPE *free_instance;
-    fmi3EnterInitializationModeTYPE *enter;
-    fmi3ExitInitializationModeTYPE *exit_init;
-    fmi3TerminateTYPE *terminate;
-    fmi3GetFloat64TYPE *get_float64;
-    fmi3GetInt32TYPE *get_int32;
-    fmi3GetBooleanTYPE *get_boolean;
-    fmi3SetFloat64TYPE *set_float64;
-    fmi3SetInt32TYPE *set_int32;
-    fmi3SetBooleanTYPE *set_boolean;
-    fmi3DoStepTYPE *do_step;
-    fmi3GetDirectionalDerivativeTYPE *dirder;
-} Api3;
-
-static Api2 A2;
-static Api3 A3;
+static Lib lib;
+static Fmi2Calls A2;
+static Fmi3Calls A3;
+/* what this host calls beyond the shared list: the status after a step, a directional derivative */
+static fmi2GetRealStatusTYPE *get_real_status2;
+static fmi2GetBooleanStatusTYPE *get_boolean_status2;
+static fmi2GetDirectionalDerivativeTYPE *dirder2;
+static fmi3GetDirectionalDerivativeTYPE *dirder3;
 static void *inst;
 
 /* values read: one slot per variable of each type, and the ranges seen */
@@ -815,22 +492,13 @@ static unsigned long seen[2][MAX_VARS];
 
 static void bind_api(void) {
     if (P.fmi == 2) {
-        BIND(A2.instantiate, "fmi2Instantiate"), BIND(A2.free_instance, "fmi2FreeInstance");
-        BIND(A2.setup, "fmi2SetupExperiment"), BIND(A2.enter, "fmi2EnterInitializationMode");
-        BIND(A2.exit_init, "fmi2ExitInitializationMode"), BIND(A2.terminate, "fmi2Terminate");
-        BIND(A2.get_real, "fmi2GetReal"), BIND(A2.get_integer, "fmi2GetInteger");
-        BIND(A2.get_boolean, "fmi2GetBoolean"), BIND(A2.set_real, "fmi2SetReal");
-        BIND(A2.set_integer, "fmi2SetInteger"), BIND(A2.set_boolean, "fmi2SetBoolean");
-        BIND(A2.do_step, "fmi2DoStep"), BIND(A2.get_real_status, "fmi2GetRealStatus");
-        BIND(A2.get_boolean_status, "fmi2GetBooleanStatus"), BIND(A2.dirder, "fmi2GetDirectionalDerivative");
+        bind_fmi2(lib, &A2);
+        FMU_BIND(lib, get_real_status2, "fmi2GetRealStatus");
+        FMU_BIND(lib, get_boolean_status2, "fmi2GetBooleanStatus");
+        FMU_BIND(lib, dirder2, "fmi2GetDirectionalDerivative");
     } else {
-        BIND(A3.instantiate, "fmi3InstantiateCoSimulation"), BIND(A3.free_instance, "fmi3FreeInstance");
-        BIND(A3.enter, "fmi3EnterInitializationMode"), BIND(A3.exit_init, "fmi3ExitInitializationMode");
-        BIND(A3.terminate, "fmi3Terminate"), BIND(A3.get_float64, "fmi3GetFloat64");
-        BIND(A3.get_int32, "fmi3GetInt32"), BIND(A3.get_boolean, "fmi3GetBoolean");
-        BIND(A3.set_float64, "fmi3SetFloat64"), BIND(A3.set_int32, "fmi3SetInt32");
-        BIND(A3.set_boolean, "fmi3SetBoolean"), BIND(A3.do_step, "fmi3DoStep");
-        BIND(A3.dirder, "fmi3GetDirectionalDerivative");
+        bind_fmi3(lib, &A3);
+        FMU_BIND(lib, dirder3, "fmi3GetDirectionalDerivative");
     }
 }
 
@@ -841,15 +509,15 @@ static void set_param(int i) {
     if (P.fmi == 2) {
         fmi2Integer iv = (fmi2Integer)v;
         fmi2Boolean bv = v != 0.0;
-        if (t == 'R') CHECK("fmi2SetReal", A2.set_real(inst, &vr, 1, &v));
-        if (t == 'I') CHECK("fmi2SetInteger", A2.set_integer(inst, &vr, 1, &iv));
-        if (t == 'B') CHECK("fmi2SetBoolean", A2.set_boolean(inst, &vr, 1, &bv));
+        if (t == 'R') CHECK("fmi2SetReal", A2.fmi2SetReal(inst, &vr, 1, &v));
+        if (t == 'I') CHECK("fmi2SetInteger", A2.fmi2SetInteger(inst, &vr, 1, &iv));
+        if (t == 'B') CHECK("fmi2SetBoolean", A2.fmi2SetBoolean(inst, &vr, 1, &bv));
     } else {
         fmi3Int32 iv = (fmi3Int32)v;
         fmi3Boolean bv = v != 0.0;
-        if (t == 'R') CHECK("fmi3SetFloat64", A3.set_float64(inst, &vr, 1, &v, 1));
-        if (t == 'I') CHECK("fmi3SetInt32", A3.set_int32(inst, &vr, 1, &iv, 1));
-        if (t == 'B') CHECK("fmi3SetBoolean", A3.set_boolean(inst, &vr, 1, &bv, 1));
+        if (t == 'R') CHECK("fmi3SetFloat64", A3.fmi3SetFloat64(inst, &vr, 1, &v, 1));
+        if (t == 'I') CHECK("fmi3SetInt32", A3.fmi3SetInt32(inst, &vr, 1, &iv, 1));
+        if (t == 'B') CHECK("fmi3SetBoolean", A3.fmi3SetBoolean(inst, &vr, 1, &bv, 1));
     }
 }
 
@@ -857,19 +525,20 @@ static void instantiate(void) {
     int i;
     if (P.fmi == 2) {
         static fmi2CallbackFunctions cb = {logger2, cb_alloc, cb_free, NULL, NULL};
-        inst = A2.instantiate("rt", fmi2CoSimulation, P.guid, "file:///nonexistent", &cb, fmi2False, fmi2True);
+        inst = A2.fmi2Instantiate("rt", fmi2CoSimulation, P.guid, "file:///nonexistent", &cb, fmi2False, fmi2True);
         if (inst == NULL) fail("fmi2Instantiate", 3);
-        CHECK("fmi2SetupExperiment", A2.setup(inst, fmi2False, 0.0, 0.0, fmi2True, P.h * (double)P.n));
+        CHECK("fmi2SetupExperiment", A2.fmi2SetupExperiment(inst, fmi2False, 0.0, 0.0, fmi2True, P.h * (double)P.n));
     } else {
-        inst = A3.instantiate("rt", P.guid, NULL, fmi3False, fmi3True, fmi3False, fmi3False, NULL, 0, NULL, logger3,
-                              NULL);
+        inst = A3.fmi3InstantiateCoSimulation("rt", P.guid, NULL, fmi3False, fmi3True, fmi3False, fmi3False, NULL, 0,
+                                              NULL, logger3, NULL);
         if (inst == NULL) fail("fmi3InstantiateCoSimulation", 3);
     }
     for (i = 0; i < P.n_param; i++) set_param(i);
     if (P.fmi == 2)
-        CHECK("fmi2EnterInitializationMode", A2.enter(inst));
+        CHECK("fmi2EnterInitializationMode", A2.fmi2EnterInitializationMode(inst));
     else
-        CHECK("fmi3EnterInitializationMode", A3.enter(inst, fmi3False, 0.0, 0.0, fmi3True, P.h * (double)P.n));
+        CHECK("fmi3EnterInitializationMode",
+              A3.fmi3EnterInitializationMode(inst, fmi3False, 0.0, 0.0, fmi3True, P.h * (double)P.n));
 }
 
 static void drive(double t) {
@@ -886,14 +555,14 @@ static void set_inputs(void) {
     int i;
     if (P.n_slot == 0) return;
     if (P.fmi == 2) {
-        CHECK("fmi2SetReal", A2.set_real(inst, in_vr, (size_t)P.n_slot, in_val));
+        CHECK("fmi2SetReal", A2.fmi2SetReal(inst, in_vr, (size_t)P.n_slot, in_val));
         if (P.single)
-            for (i = 0; i < P.n_slot; i++) CHECK("fmi2SetReal", A2.set_real(inst, &in_vr[i], 1, &in_val[i]));
+            for (i = 0; i < P.n_slot; i++) CHECK("fmi2SetReal", A2.fmi2SetReal(inst, &in_vr[i], 1, &in_val[i]));
     } else {
-        CHECK("fmi3SetFloat64", A3.set_float64(inst, in_vr, (size_t)P.n_slot, in_val, (size_t)P.n_slot));
+        CHECK("fmi3SetFloat64", A3.fmi3SetFloat64(inst, in_vr, (size_t)P.n_slot, in_val, (size_t)P.n_slot));
         if (P.single)
             for (i = 0; i < P.n_slot; i++)
-                CHECK("fmi3SetFloat64", A3.set_float64(inst, &in_vr[i], 1, &in_val[i], 1));
+                CHECK("fmi3SetFloat64", A3.fmi3SetFloat64(inst, &in_vr[i], 1, &in_val[i], 1));
     }
 }
 
@@ -913,44 +582,45 @@ static void get_all(void) {
     if (P.fmi == 2) {
         fmi2Real last;
         fmi2Boolean terminated;
-        if (nr) CHECK("fmi2GetReal", A2.get_real(inst, P.get_vr[0], nr, rvals));
-        if (ni) CHECK("fmi2GetInteger", A2.get_integer(inst, P.get_vr[1], ni, ivals));
-        if (nb) CHECK("fmi2GetBoolean", A2.get_boolean(inst, P.get_vr[2], nb, bvals2));
+        if (nr) CHECK("fmi2GetReal", A2.fmi2GetReal(inst, P.get_vr[0], nr, rvals));
+        if (ni) CHECK("fmi2GetInteger", A2.fmi2GetInteger(inst, P.get_vr[1], ni, ivals));
+        if (nb) CHECK("fmi2GetBoolean", A2.fmi2GetBoolean(inst, P.get_vr[2], nb, bvals2));
         if (P.single) {
-            for (i = 0; i < nr; i++) CHECK("fmi2GetReal", A2.get_real(inst, &P.get_vr[0][i], 1, &rvals[i]));
-            for (i = 0; i < ni; i++) CHECK("fmi2GetInteger", A2.get_integer(inst, &P.get_vr[1][i], 1, &ivals[i]));
-            for (i = 0; i < nb; i++) CHECK("fmi2GetBoolean", A2.get_boolean(inst, &P.get_vr[2][i], 1, &bvals2[i]));
+            for (i = 0; i < nr; i++) CHECK("fmi2GetReal", A2.fmi2GetReal(inst, &P.get_vr[0][i], 1, &rvals[i]));
+            for (i = 0; i < ni; i++) CHECK("fmi2GetInteger", A2.fmi2GetInteger(inst, &P.get_vr[1][i], 1, &ivals[i]));
+            for (i = 0; i < nb; i++) CHECK("fmi2GetBoolean", A2.fmi2GetBoolean(inst, &P.get_vr[2][i], 1, &bvals2[i]));
         }
-        CHECK("fmi2GetRealStatus", A2.get_real_status(inst, fmi2LastSuccessfulTime, &last));
-        CHECK("fmi2GetBooleanStatus", A2.get_boolean_status(inst, fmi2Terminated, &terminated));
+        CHECK("fmi2GetRealStatus", get_real_status2(inst, fmi2LastSuccessfulTime, &last));
+        CHECK("fmi2GetBooleanStatus", get_boolean_status2(inst, fmi2Terminated, &terminated));
         if (P.has_dirder) {
             double seed = 1.0, d;
-            CHECK("fmi2GetDirectionalDerivative", A2.dirder(inst, &P.dir_unknown, 1, &P.dir_known, 1, &seed, &d));
+            CHECK("fmi2GetDirectionalDerivative", dirder2(inst, &P.dir_unknown, 1, &P.dir_known, 1, &seed, &d));
         }
     } else {
-        if (nr) CHECK("fmi3GetFloat64", A3.get_float64(inst, P.get_vr[0], nr, rvals, nr));
-        if (ni) CHECK("fmi3GetInt32", A3.get_int32(inst, P.get_vr[1], ni, ivals, ni));
-        if (nb) CHECK("fmi3GetBoolean", A3.get_boolean(inst, P.get_vr[2], nb, bvals3, nb));
+        if (nr) CHECK("fmi3GetFloat64", A3.fmi3GetFloat64(inst, P.get_vr[0], nr, rvals, nr));
+        if (ni) CHECK("fmi3GetInt32", A3.fmi3GetInt32(inst, P.get_vr[1], ni, ivals, ni));
+        if (nb) CHECK("fmi3GetBoolean", A3.fmi3GetBoolean(inst, P.get_vr[2], nb, bvals3, nb));
         if (P.single) {
-            for (i = 0; i < nr; i++) CHECK("fmi3GetFloat64", A3.get_float64(inst, &P.get_vr[0][i], 1, &rvals[i], 1));
-            for (i = 0; i < ni; i++) CHECK("fmi3GetInt32", A3.get_int32(inst, &P.get_vr[1][i], 1, &ivals[i], 1));
-            for (i = 0; i < nb; i++) CHECK("fmi3GetBoolean", A3.get_boolean(inst, &P.get_vr[2][i], 1, &bvals3[i], 1));
+            for (i = 0; i < nr; i++) CHECK("fmi3GetFloat64", A3.fmi3GetFloat64(inst, &P.get_vr[0][i], 1, &rvals[i], 1));
+            for (i = 0; i < ni; i++) CHECK("fmi3GetInt32", A3.fmi3GetInt32(inst, &P.get_vr[1][i], 1, &ivals[i], 1));
+            for (i = 0; i < nb; i++)
+                CHECK("fmi3GetBoolean", A3.fmi3GetBoolean(inst, &P.get_vr[2][i], 1, &bvals3[i], 1));
         }
         if (P.has_dirder) {
             double seed = 1.0, d;
             CHECK("fmi3GetDirectionalDerivative",
-                  A3.dirder(inst, &P.dir_unknown, 1, &P.dir_known, 1, &seed, 1, &d, 1));
+                  dirder3(inst, &P.dir_unknown, 1, &P.dir_known, 1, &seed, 1, &d, 1));
         }
     }
     note();
 }
 
 static int do_step(double t) {
-    if (P.fmi == 2) return (int)A2.do_step(inst, t, P.h, fmi2True);
+    if (P.fmi == 2) return (int)A2.fmi2DoStep(inst, t, P.h, fmi2True);
     {
         fmi3Boolean event, terminate, early;
         fmi3Float64 last;
-        return (int)A3.do_step(inst, t, P.h, fmi3True, &event, &terminate, &early, &last);
+        return (int)A3.fmi3DoStep(inst, t, P.h, fmi3True, &event, &terminate, &early, &last);
     }
 }
 
@@ -985,8 +655,8 @@ int main(int argc, char **argv) {
         probe();
         phase = PH_SETUP;
     }
-    lib = dlopen(P.lib, RTLD_NOW | RTLD_LOCAL);
-    if (lib == NULL) die("dlopen failed", dlerror());
+    lib = lib_open(P.lib);
+    if (lib == NULL) die("dlopen failed", lib_error());
     bind_api();
     if (P.timed) {
         samples = (long long *)malloc((size_t)P.n * sizeof *samples);
@@ -1000,7 +670,7 @@ int main(int argc, char **argv) {
     drive(0.0);
     set_inputs();
     CHECK(P.fmi == 2 ? "fmi2ExitInitializationMode" : "fmi3ExitInitializationMode",
-          P.fmi == 2 ? (int)A2.exit_init(inst) : (int)A3.exit_init(inst));
+          P.fmi == 2 ? (int)A2.fmi2ExitInitializationMode(inst) : (int)A3.fmi3ExitInitializationMode(inst));
 
     phase = PH_STEP;
     get_all();
@@ -1024,11 +694,11 @@ int main(int argc, char **argv) {
 
     phase = PH_END;
     CHECK(P.fmi == 2 ? "fmi2Terminate" : "fmi3Terminate",
-          P.fmi == 2 ? (int)A2.terminate(inst) : (int)A3.terminate(inst));
+          P.fmi == 2 ? (int)A2.fmi2Terminate(inst) : (int)A3.fmi3Terminate(inst));
     if (P.fmi == 2)
-        A2.free_instance(inst);
+        A2.fmi2FreeInstance(inst);
     else
-        A3.free_instance(inst);
+        A3.fmi3FreeInstance(inst);
 
     phase = PH_SETUP;
     if (P.timed) {

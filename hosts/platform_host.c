@@ -24,7 +24,8 @@
  *     jacobi                                      step as cosim's Jacobi scheme (every input from the outputs
  *                                                 at t_k, then every FMU steps) instead of Gauss-Seidel
  *     end                                         run the system so far, free it and start a new one
- * The end of the plan is an end.  C99; compiled by tests/support/platform_host.py for each platform.
+ * The end of the plan is an end.  C99; compiled by tests/support/platform_host.py for each platform
+ * and by hosts/native_host.py for this machine.
  */
 #if defined(_WIN32)
 #include <fcntl.h>
@@ -32,7 +33,6 @@
 #include <windows.h>
 #else
 #define _POSIX_C_SOURCE 200809L
-#include <dlfcn.h>
 #include <time.h>
 #endif
 #include <math.h>
@@ -43,6 +43,7 @@
 
 #include "fmi2FunctionTypes.h"
 #include "fmi3FunctionTypes.h"
+#include "fmu_loader.h"
 
 #define MAX_FMUS 8
 #define MAX_LINKS 128
@@ -54,20 +55,6 @@
 enum { T_REAL, T_INT, T_BOOL };
 
 #if defined(_WIN32)
-typedef HMODULE Lib;
-static Lib lib_open(const char *path) { return LoadLibraryA(path); }
-static void *lib_sym(Lib lib, const char *name) {
-    FARPROC f = GetProcAddress(lib, name);
-    void *p;
-    memcpy(&p, &f, sizeof p); /* FARPROC to a generic pointer, without a cast between function types */
-    return p;
-}
-static void lib_close(Lib lib) { FreeLibrary(lib); }
-static const char *lib_error(void) {
-    static char buf[64];
-    snprintf(buf, sizeof buf, "LoadLibraryA error %lu", (unsigned long)GetLastError());
-    return buf;
-}
 static double wall_us(void) {
     LARGE_INTEGER c, f;
     QueryPerformanceCounter(&c);
@@ -75,11 +62,6 @@ static double wall_us(void) {
     return (double)c.QuadPart * 1e6 / (double)f.QuadPart;
 }
 #else
-typedef void *Lib;
-static Lib lib_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *lib_sym(Lib lib, const char *name) { return dlsym(lib, name); }
-static void lib_close(Lib lib) { dlclose(lib); }
-static const char *lib_error(void) { return dlerror(); }
 static double wall_us(void) {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -92,33 +74,8 @@ typedef struct {
     int version; /* 2 or 3 */
     Lib lib;
     void *c;
-    /* FMI 2.0 */
-    fmi2InstantiateTYPE *instantiate;
-    fmi2FreeInstanceTYPE *free_instance;
-    fmi2SetupExperimentTYPE *setup;
-    fmi2EnterInitializationModeTYPE *enter;
-    fmi2ExitInitializationModeTYPE *exit_init;
-    fmi2TerminateTYPE *terminate;
-    fmi2GetRealTYPE *get_real;
-    fmi2GetIntegerTYPE *get_integer;
-    fmi2GetBooleanTYPE *get_boolean;
-    fmi2SetRealTYPE *set_real;
-    fmi2SetIntegerTYPE *set_integer;
-    fmi2SetBooleanTYPE *set_boolean;
-    fmi2DoStepTYPE *do_step;
-    /* FMI 3.0 */
-    fmi3InstantiateCoSimulationTYPE *instantiate3;
-    fmi3FreeInstanceTYPE *free_instance3;
-    fmi3EnterInitializationModeTYPE *enter3;
-    fmi3ExitInitializationModeTYPE *exit_init3;
-    fmi3TerminateTYPE *terminate3;
-    fmi3GetFloat64TYPE *get_float64;
-    fmi3GetInt32TYPE *get_int32;
-    fmi3GetBooleanTYPE *get_boolean3;
-    fmi3SetFloat64TYPE *set_float64;
-    fmi3SetInt32TYPE *set_int32;
-    fmi3SetBooleanTYPE *set_boolean3;
-    fmi3DoStepTYPE *do_step3;
+    Fmi2Calls f2; /* FMI 2.0 */
+    Fmi3Calls f3; /* FMI 3.0 */
     int n_inputs; /* links and table columns into this FMU */
 } Fmu;
 
@@ -192,12 +149,6 @@ static int find(const char *name) {
     return -1;
 }
 
-static void *sym(Fmu *f, const char *s) {
-    void *p = lib_sym(f->lib, s);
-    if (p == NULL) die("missing symbol", s);
-    return p;
-}
-
 static int type_of(const char *word) {
     if (word == NULL || strcmp(word, "real") == 0) return T_REAL;
     if (strcmp(word, "int") == 0) return T_INT;
@@ -207,52 +158,27 @@ static int type_of(const char *word) {
 }
 
 static void load(Fmu *f, const char *library) {
-    f->lib = lib_open(library);
-    if (f->lib == NULL) die("cannot load library", lib_error());
-    if (f->version == 2) {
-        f->instantiate = (fmi2InstantiateTYPE *)sym(f, "fmi2Instantiate");
-        f->free_instance = (fmi2FreeInstanceTYPE *)sym(f, "fmi2FreeInstance");
-        f->setup = (fmi2SetupExperimentTYPE *)sym(f, "fmi2SetupExperiment");
-        f->enter = (fmi2EnterInitializationModeTYPE *)sym(f, "fmi2EnterInitializationMode");
-        f->exit_init = (fmi2ExitInitializationModeTYPE *)sym(f, "fmi2ExitInitializationMode");
-        f->terminate = (fmi2TerminateTYPE *)sym(f, "fmi2Terminate");
-        f->get_real = (fmi2GetRealTYPE *)sym(f, "fmi2GetReal");
-        f->get_integer = (fmi2GetIntegerTYPE *)sym(f, "fmi2GetInteger");
-        f->get_boolean = (fmi2GetBooleanTYPE *)sym(f, "fmi2GetBoolean");
-        f->set_real = (fmi2SetRealTYPE *)sym(f, "fmi2SetReal");
-        f->set_integer = (fmi2SetIntegerTYPE *)sym(f, "fmi2SetInteger");
-        f->set_boolean = (fmi2SetBooleanTYPE *)sym(f, "fmi2SetBoolean");
-        f->do_step = (fmi2DoStepTYPE *)sym(f, "fmi2DoStep");
-    } else {
-        f->instantiate3 = (fmi3InstantiateCoSimulationTYPE *)sym(f, "fmi3InstantiateCoSimulation");
-        f->free_instance3 = (fmi3FreeInstanceTYPE *)sym(f, "fmi3FreeInstance");
-        f->enter3 = (fmi3EnterInitializationModeTYPE *)sym(f, "fmi3EnterInitializationMode");
-        f->exit_init3 = (fmi3ExitInitializationModeTYPE *)sym(f, "fmi3ExitInitializationMode");
-        f->terminate3 = (fmi3TerminateTYPE *)sym(f, "fmi3Terminate");
-        f->get_float64 = (fmi3GetFloat64TYPE *)sym(f, "fmi3GetFloat64");
-        f->get_int32 = (fmi3GetInt32TYPE *)sym(f, "fmi3GetInt32");
-        f->get_boolean3 = (fmi3GetBooleanTYPE *)sym(f, "fmi3GetBoolean");
-        f->set_float64 = (fmi3SetFloat64TYPE *)sym(f, "fmi3SetFloat64");
-        f->set_int32 = (fmi3SetInt32TYPE *)sym(f, "fmi3SetInt32");
-        f->set_boolean3 = (fmi3SetBooleanTYPE *)sym(f, "fmi3SetBoolean");
-        f->do_step3 = (fmi3DoStepTYPE *)sym(f, "fmi3DoStep");
-    }
+    f->lib = lib_load(library);
+    if (f->version == 2)
+        bind_fmi2(f->lib, &f->f2);
+    else
+        bind_fmi3(f->lib, &f->f3);
 }
 
 static double get_real(Fmu *f, unsigned vr) {
     double x;
     if (f->version == 2)
-        check(f->get_real(f->c, &vr, 1, &x), f, "fmi2GetReal");
+        check(f->f2.fmi2GetReal(f->c, &vr, 1, &x), f, "fmi2GetReal");
     else
-        check(f->get_float64(f->c, &vr, 1, &x, 1), f, "fmi3GetFloat64");
+        check(f->f3.fmi3GetFloat64(f->c, &vr, 1, &x, 1), f, "fmi3GetFloat64");
     return x;
 }
 
 static void set_real(Fmu *f, unsigned vr, double x) {
     if (f->version == 2)
-        check(f->set_real(f->c, &vr, 1, &x), f, "fmi2SetReal");
+        check(f->f2.fmi2SetReal(f->c, &vr, 1, &x), f, "fmi2SetReal");
     else
-        check(f->set_float64(f->c, &vr, 1, &x, 1), f, "fmi3SetFloat64");
+        check(f->f3.fmi3SetFloat64(f->c, &vr, 1, &x, 1), f, "fmi3SetFloat64");
 }
 
 static void set_value(Fmu *f, const Value *v) {
@@ -261,17 +187,17 @@ static void set_value(Fmu *f, const Value *v) {
     } else if (v->type == T_INT) {
         if (f->version == 2) {
             fmi2Integer x = (fmi2Integer)v->value;
-            check(f->set_integer(f->c, &v->vr, 1, &x), f, "fmi2SetInteger");
+            check(f->f2.fmi2SetInteger(f->c, &v->vr, 1, &x), f, "fmi2SetInteger");
         } else {
             fmi3Int32 x = (fmi3Int32)v->value;
-            check(f->set_int32(f->c, &v->vr, 1, &x, 1), f, "fmi3SetInt32");
+            check(f->f3.fmi3SetInt32(f->c, &v->vr, 1, &x, 1), f, "fmi3SetInt32");
         }
     } else if (f->version == 2) {
         fmi2Boolean x = v->value != 0.0 ? fmi2True : fmi2False;
-        check(f->set_boolean(f->c, &v->vr, 1, &x), f, "fmi2SetBoolean");
+        check(f->f2.fmi2SetBoolean(f->c, &v->vr, 1, &x), f, "fmi2SetBoolean");
     } else {
         fmi3Boolean x = v->value != 0.0;
-        check(f->set_boolean3(f->c, &v->vr, 1, &x, 1), f, "fmi3SetBoolean");
+        check(f->f3.fmi3SetBoolean(f->c, &v->vr, 1, &x, 1), f, "fmi3SetBoolean");
     }
 }
 
@@ -283,20 +209,20 @@ static void print_record(int i) {
     } else if (rec_type[i] == T_INT) {
         if (f->version == 2) {
             fmi2Integer x;
-            check(f->get_integer(f->c, &vr, 1, &x), f, "fmi2GetInteger");
+            check(f->f2.fmi2GetInteger(f->c, &vr, 1, &x), f, "fmi2GetInteger");
             printf(" %d", (int)x);
         } else {
             fmi3Int32 x;
-            check(f->get_int32(f->c, &vr, 1, &x, 1), f, "fmi3GetInt32");
+            check(f->f3.fmi3GetInt32(f->c, &vr, 1, &x, 1), f, "fmi3GetInt32");
             printf(" %d", (int)x);
         }
     } else if (f->version == 2) {
         fmi2Boolean x;
-        check(f->get_boolean(f->c, &vr, 1, &x), f, "fmi2GetBoolean");
+        check(f->f2.fmi2GetBoolean(f->c, &vr, 1, &x), f, "fmi2GetBoolean");
         printf(" %d", x ? 1 : 0);
     } else {
         fmi3Boolean x;
-        check(f->get_boolean3(f->c, &vr, 1, &x, 1), f, "fmi3GetBoolean");
+        check(f->f3.fmi3GetBoolean(f->c, &vr, 1, &x, 1), f, "fmi3GetBoolean");
         printf(" %d", x ? 1 : 0);
     }
 }
@@ -355,11 +281,11 @@ static void exchange(int i, long k) {
 
 static void do_step(Fmu *f, double t, double step) {
     if (f->version == 2) {
-        check(f->do_step(f->c, t, step, fmi2True), f, "fmi2DoStep");
+        check(f->f2.fmi2DoStep(f->c, t, step, fmi2True), f, "fmi2DoStep");
     } else {
         fmi3Boolean event = fmi3False, terminate = fmi3False, early = fmi3False;
         fmi3Float64 last = t;
-        check(f->do_step3(f->c, t, step, fmi3True, &event, &terminate, &early, &last), f, "fmi3DoStep");
+        check(f->f3.fmi3DoStep(f->c, t, step, fmi3True, &event, &terminate, &early, &last), f, "fmi3DoStep");
         if (terminate || early) die("fmi3DoStep asked to terminate or returned early", f->name);
     }
 }
@@ -379,28 +305,30 @@ static void run_system(void) {
         Fmu *f = &fmus[i];
         double stop = t0 + (double)n_steps * h;
         if (f->version == 2) {
-            f->c = f->instantiate(f->name, fmi2CoSimulation, f->token, f->resources, &cb, fmi2False, fmi2False);
+            f->c = f->f2.fmi2Instantiate(f->name, fmi2CoSimulation, f->token, f->resources, &cb, fmi2False, fmi2False);
             if (f->c == NULL) die("fmi2Instantiate failed", f->name);
-            check(f->setup(f->c, fmi2False, 0.0, t0, fmi2True, stop), f, "fmi2SetupExperiment");
+            check(f->f2.fmi2SetupExperiment(f->c, fmi2False, 0.0, t0, fmi2True, stop), f, "fmi2SetupExperiment");
         } else {
-            f->c = f->instantiate3(f->name, f->token, f->resources[0] ? f->resources : NULL, fmi3False, fmi3False,
-                                   fmi3False, fmi3False, NULL, 0, f, logger3, NULL);
+            f->c = f->f3.fmi3InstantiateCoSimulation(f->name, f->token, f->resources[0] ? f->resources : NULL,
+                                                     fmi3False, fmi3False, fmi3False, fmi3False, NULL, 0, f, logger3,
+                                                     NULL);
             if (f->c == NULL) die("fmi3InstantiateCoSimulation failed", f->name);
         }
         for (j = 0; j < n_values; j++)
             if (values[j].fmu == i) set_value(f, &values[j]);
         if (f->version == 2)
-            check(f->enter(f->c), f, "fmi2EnterInitializationMode");
+            check(f->f2.fmi2EnterInitializationMode(f->c), f, "fmi2EnterInitializationMode");
         else
-            check(f->enter3(f->c, fmi3False, 0.0, t0, fmi3True, stop), f, "fmi3EnterInitializationMode");
+            check(f->f3.fmi3EnterInitializationMode(f->c, fmi3False, 0.0, t0, fmi3True, stop), f,
+                  "fmi3EnterInitializationMode");
     }
     for (i = 0; i < n_order; i++) {
         Fmu *f = &fmus[order[i]];
         exchange(order[i], 0);
         if (f->version == 2)
-            check(f->exit_init(f->c), f, "fmi2ExitInitializationMode");
+            check(f->f2.fmi2ExitInitializationMode(f->c), f, "fmi2ExitInitializationMode");
         else
-            check(f->exit_init3(f->c), f, "fmi3ExitInitializationMode");
+            check(f->f3.fmi3ExitInitializationMode(f->c), f, "fmi3ExitInitializationMode");
     }
     w0 = wall_us();
     for (k = 0; k <= n_steps; k++) {
@@ -427,11 +355,11 @@ static void run_system(void) {
     for (i = 0; i < n_fmus; i++) {
         Fmu *f = &fmus[i];
         if (f->version == 2) {
-            f->terminate(f->c);
-            f->free_instance(f->c);
+            f->f2.fmi2Terminate(f->c);
+            f->f2.fmi2FreeInstance(f->c);
         } else {
-            f->terminate3(f->c);
-            f->free_instance3(f->c);
+            f->f3.fmi3Terminate(f->c);
+            f->f3.fmi3FreeInstance(f->c);
         }
         lib_close(f->lib);
     }
