@@ -70,3 +70,15 @@ def test_no_tracker_issue_numbers_in_code_docs_or_tests():
                     if pattern.search(line) and path.name != "test_hygiene.py":
                         found.append(f"{path.relative_to(ROOT)}:{n}")
     assert not found, f"tracker issue numbers in: {', '.join(found)}"
+
+
+def test_benchmarks_import_no_tests_module():
+    """What a benchmark shares with the tests lives in a package (hosts, cosim, fmus), not in tests/: also in the
+    code a benchmark runs in a child process, and through no sys.path entry into tests/."""
+    import re
+    in_text = re.compile(r"^\s*(from tests[\s.]|import tests\b)|ROOT / \"tests\"", re.MULTILINE)
+    for path in (ROOT / "benchmarks").glob("*.py"):
+        for name, level in _imports(path):
+            assert level == 0 and name.split(".")[0] != "tests", f"{path.name} imports {'.' * level}{name}"
+        found = in_text.search(path.read_text())
+        assert found is None, f"{path.name} reaches into tests/: {found.group(0).strip()}"
