@@ -197,29 +197,20 @@ WRAP_VA(printf, vprintf, (const char *fmt, ...), fmt, (fmt, ap))
 WRAP_VA(fprintf, vfprintf, (FILE *f, const char *fmt, ...), fmt, (f, fmt, ap))
 
 /* ---- POSIX file descriptors: open's third argument, the mode, is there only when a file may be created */
-#define WRAP_OPEN(name, params, args)                                                   \
-    NEXT(int, name, (const char *, int, ...));                                          \
-    int name params {                                                                   \
-        va_list ap;                                                                     \
-        mode_t m;                                                                       \
-        HIT(name);                                                                      \
-        va_start(ap, flags);                                                            \
-        m = (flags & (O_CREAT | O_TMPFILE)) ? (mode_t)va_arg(ap, unsigned int) : 0;     \
-        va_end(ap);                                                                     \
-        return real_##name args;                                                        \
+#define WRAP_OPEN(name, params, args)                                               \
+    NEXT(int, name, params);                                                        \
+    int name params {                                                               \
+        va_list ap;                                                                 \
+        mode_t m;                                                                   \
+        HIT(name);                                                                  \
+        va_start(ap, flags);                                                        \
+        m = (flags & (O_CREAT | O_TMPFILE)) ? (mode_t)va_arg(ap, unsigned int) : 0; \
+        va_end(ap);                                                                 \
+        return real_##name args;                                                    \
     }
 WRAP_OPEN(open, (const char *path, int flags, ...), (path, flags, m))
 WRAP_OPEN(open64, (const char *path, int flags, ...), (path, flags, m))
-NEXT(int, openat, (int, const char *, int, ...));
-int openat(int dir, const char *path, int flags, ...) {
-    va_list ap;
-    mode_t m;
-    HIT(openat);
-    va_start(ap, flags);
-    m = (flags & (O_CREAT | O_TMPFILE)) ? (mode_t)va_arg(ap, unsigned int) : 0;
-    va_end(ap);
-    return real_openat(dir, path, flags, m);
-}
+WRAP_OPEN(openat, (int dir, const char *path, int flags, ...), (dir, path, flags, m))
 WRAP(int, close, (int fd), (fd))
 WRAP(ssize_t, read, (int fd, void *p, size_t n), (fd, p, n))
 WRAP(ssize_t, write, (int fd, const void *p, size_t n), (fd, p, n))
