@@ -22,13 +22,12 @@ from __future__ import annotations
 
 import re
 import shutil
-import subprocess
 from pathlib import Path
 
 import pytest
 
 from fuzz import build as fb
-from tests.support.sanitizers import require_clang
+from tests.support.sanitizers import assert_battery_ran_in_full, assert_clean, replay_corpus_clean, require_clang, run
 from fuzz.seeds import REGRESSIONS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -36,8 +35,6 @@ SMOKE_RUNS = {"guard_stub": 10000, "guard_pythonfmu": 100,  # fixed executions p
               "HersControllerNative": 5000, "QuarterCarNative": 5000, "RoadNative": 5000}
 #: targets with no Python in the process: the live heap must not grow at all per instantiate/free cycle
 C_TARGETS = ("guard_stub", "HersControllerNative", "QuarterCarNative", "RoadNative")
-REPORT = re.compile(r"ERROR: (AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|libFuzzer)|"
-                    r"runtime error:|==fmi2-oracle==|==stub==")
 
 require_clang()
 
@@ -50,39 +47,18 @@ def built(tmp_path_factory):
     return tools, targets
 
 
-def run(cmd, target_dir, timeout=300, **env_extra):
-    env = fb.sanitizer_env(target_dir)
-    env.update(env_extra)
-    proc = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout, env=env)
-    return proc, proc.stdout + proc.stderr
-
-
-def assert_clean(proc, output):
-    found = REPORT.search(output)
-    assert proc.returncode == 0 and not found, f"exit {proc.returncode}:\n{output[-6000:]}"
-
-
 @pytest.mark.parametrize("target", fb.FUZZ_TARGETS)
 def test_battery(built, target):
     """Every function in every state, every variable with valid, boundary, NaN, +-inf and huge values,
     odd step sizes, FMU states and every change of a serialized state: legal statuses, no report."""
-    tools, targets = built
-    proc, out = run([tools["harness"], targets[target]], targets[target])
-    assert_clean(proc, out)
-    m = re.search(r"battery: (\d+) FMI calls \(OK (\d+), Warning \d+, Discard \d+, Error (\d+)", out)
-    assert m, out
-    calls, ok, error = map(int, m.groups())
-    assert calls > 3000 and ok > 1000 and error > 500, out  # the battery ran in full, both ways
+    assert_battery_ran_in_full(built, target, calls=3000, ok=1000, error=500)
 
 
 @pytest.mark.parametrize("target", fb.FUZZ_TARGETS)
 def test_corpus_replays_clean(built, target):
     """The committed seeds and every regression input (one per defect fixed) under the sanitizers."""
-    tools, targets = built
-    files = sorted((fb.CORPUS / target).iterdir())
-    assert any(f.name.startswith("regress-") for f in files)
-    proc, out = run([tools["harness"], targets[target], "--replay", *files], targets[target])
-    assert_clean(proc, out)
+    replayed = replay_corpus_clean(built, target)
+    assert any(name.startswith("regress-") for name in replayed)
 
 
 def test_every_fixed_defect_has_its_regression_input():

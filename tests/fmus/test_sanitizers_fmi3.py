@@ -20,13 +20,11 @@ from pathlib import Path
 import pytest
 
 from fuzz import build as fb
-from tests.support.sanitizers import require_clang
+from tests.support.sanitizers import assert_battery_ran_in_full, assert_clean, replay_corpus_clean, require_clang, run
 from fuzz.seeds import REGRESSIONS3, TARGET3_CORPORA
 
 ROOT = Path(__file__).resolve().parents[2]
 SMOKE_RUNS = 4000  # fixed libFuzzer executions per target (about 1 s each)
-REPORT = re.compile(r"ERROR: (AddressSanitizer|LeakSanitizer|UndefinedBehaviorSanitizer|libFuzzer)|"
-                    r"runtime error:|==fmi3-oracle==")
 
 require_clang()
 
@@ -39,17 +37,6 @@ def built(tmp_path_factory):
     return tools, targets
 
 
-def run(cmd, target_dir, timeout=300):
-    env = fb.sanitizer_env(target_dir)
-    proc = subprocess.run([str(c) for c in cmd], capture_output=True, text=True, timeout=timeout, env=env)
-    return proc, proc.stdout + proc.stderr
-
-
-def assert_clean(proc, output):
-    found = REPORT.search(output)
-    assert proc.returncode == 0 and not found, f"exit {proc.returncode}:\n{output[-6000:]}"
-
-
 def test_targets_and_corpora_agree():
     assert set(fb.FUZZ_TARGETS3) == set(TARGET3_CORPORA)
     assert all(fb.fmi_version_of(t) == 3 for t in fb.FUZZ_TARGETS3)
@@ -60,23 +47,14 @@ def test_battery(built, target):
     """Every function in every state, every variable with valid, boundary, NaN, +-inf and huge values,
     odd step sizes and times, NULL out-arguments, FMU states and every change of a serialized state,
     several instances: statuses FMI 3.0 allows, no sanitizer report, nothing leaked at exit."""
-    tools, targets = built
-    proc, out = run([tools["harness"], targets[target]], targets[target])
-    assert_clean(proc, out)
-    m = re.search(r"battery: (\d+) FMI calls \(OK (\d+), Warning \d+, Discard \d+, Error (\d+)", out)
-    assert m, out
-    calls, ok, error = map(int, m.groups())
-    assert calls > 20000 and ok > 10000 and error > 10000, out  # the battery ran in full, both ways
+    assert_battery_ran_in_full(built, target, calls=20000, ok=10000, error=10000)
 
 
 @pytest.mark.parametrize("target", fb.FUZZ_TARGETS3)
 def test_corpus_replays_clean(built, target):
     """The committed seeds and the regression input of every defect fixed in fmi3_api.c."""
-    tools, targets = built
-    files = sorted((fb.CORPUS / target).iterdir())
-    assert {f"regress-{name}" for name in REGRESSIONS3} <= {f.name for f in files}
-    proc, out = run([tools["harness"], targets[target], "--replay", *files], targets[target])
-    assert_clean(proc, out)
+    replayed = replay_corpus_clean(built, target)
+    assert {f"regress-{name}" for name in REGRESSIONS3} <= replayed
 
 
 @pytest.mark.parametrize("target", fb.FUZZ_TARGETS3)
