@@ -11,36 +11,32 @@ from pathlib import Path
 import pytest
 
 
-@pytest.fixture(scope="session")
-def fmu_dir(tmp_path_factory):
-    from cosim.master import defuse_pythonfmu_exit
-    defuse_pythonfmu_exit()  # any test may load FMUs through fmpy directly
-    """The three FMUs and HersSystem.ssp, built once per test session by `python build_fmu.py --out`."""
-    out = tmp_path_factory.mktemp("fmus")
-    proc = subprocess.run([sys.executable, os.path.join(ROOT, "build_fmu.py"), "--out", str(out)],
+def _build_fmus(folder, *options):
+    """`python build_fmu.py OPTIONS --out FOLDER`, which must succeed: the folder."""
+    proc = subprocess.run([sys.executable, os.path.join(ROOT, "build_fmu.py"), *options, "--out", str(folder)],
                           capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
-    return Path(out)
+    return Path(folder)
+
+
+@pytest.fixture(scope="session")
+def fmu_dir(tmp_path_factory):
+    """The three FMUs and HersSystem.ssp, built once per test session by `python build_fmu.py --out`."""
+    from cosim.master import defuse_pythonfmu_exit
+    defuse_pythonfmu_exit()  # any test may load FMUs through fmpy directly
+    return _build_fmus(tmp_path_factory.mktemp("fmus"))
 
 
 @pytest.fixture(scope="session")
 def native_fmu_dir(tmp_path_factory):
     """The native FMI 2.0 FMUs and their HersSystem.ssp, built once per session by `build_fmu.py --native`."""
-    out = tmp_path_factory.mktemp("native_fmus")
-    proc = subprocess.run([sys.executable, os.path.join(ROOT, "build_fmu.py"), "--native", "--out", str(out)],
-                          capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    return Path(out)
+    return _build_fmus(tmp_path_factory.mktemp("native_fmus"), "--native")
 
 
 @pytest.fixture(scope="session")
 def native3_fmu_dir(tmp_path_factory):
     """The native FMI 3.0 FMUs, built once per session by `build_fmu.py --native --fmi 3`."""
-    out = tmp_path_factory.mktemp("native3_fmus")
-    proc = subprocess.run([sys.executable, os.path.join(ROOT, "build_fmu.py"), "--native", "--fmi", "3", "--out",
-                           str(out)], capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    return Path(out)
+    return _build_fmus(tmp_path_factory.mktemp("native3_fmus"), "--native", "--fmi", "3")
 
 
 @pytest.fixture(scope="session")

@@ -15,35 +15,24 @@ def native_as_project_build(native_fmu_dir):
     builds.NATIVE_DIR = saved
 
 
-def _reproduce(folder, *options):
-    assert main(["reproduce", "--quick", "--out", str(folder), *options]) == 0
-    return folder / "reproduction.md"
+def _quick(command, report, native):
+    """A session fixture: `report` of `hers-cosim COMMAND --quick` on the pythonfmu build, or with `--native`."""
+    def quick_report(request, tmp_path_factory):
+        if native:
+            request.getfixturevalue("native_as_project_build")
+            build = ["--native"]
+        else:
+            build = ["--fmus", str(request.getfixturevalue("fmu_dir"))]
+        folder = tmp_path_factory.mktemp(f"{command}_quick" + ("_native" if native else ""))
+        workers = ["--workers", "2"] if command == "benchmark" else []
+        assert main([command, "--quick", "--out", str(folder), *workers, *build]) == 0
+        return folder / report
+
+    quick_report.__doc__ = f"{report} of `hers-cosim {command} --quick{' --native' if native else ''}`."
+    return pytest.fixture(scope="session")(quick_report)
 
 
-@pytest.fixture(scope="session")
-def reproduction_quick(fmu_dir, tmp_path_factory):
-    """reproduction.md of `hers-cosim reproduce --quick` on the pythonfmu build."""
-    return _reproduce(tmp_path_factory.mktemp("reproduce_quick"), "--fmus", str(fmu_dir))
-
-
-@pytest.fixture(scope="session")
-def reproduction_quick_native(native_as_project_build, tmp_path_factory):
-    """reproduction.md of `hers-cosim reproduce --quick --native`."""
-    return _reproduce(tmp_path_factory.mktemp("reproduce_quick_native"), "--native")
-
-
-def _benchmark(folder, *options):
-    assert main(["benchmark", "--quick", "--out", str(folder), "--workers", "2", *options]) == 0
-    return folder / "benchmark.md"
-
-
-@pytest.fixture(scope="session")
-def benchmark_quick(fmu_dir, tmp_path_factory):
-    """benchmark.md of `hers-cosim benchmark --quick` on the pythonfmu build."""
-    return _benchmark(tmp_path_factory.mktemp("benchmark_quick"), "--fmus", str(fmu_dir))
-
-
-@pytest.fixture(scope="session")
-def benchmark_quick_native(native_as_project_build, tmp_path_factory):
-    """benchmark.md of `hers-cosim benchmark --quick --native`."""
-    return _benchmark(tmp_path_factory.mktemp("benchmark_quick_native"), "--native")
+reproduction_quick = _quick("reproduce", "reproduction.md", native=False)
+reproduction_quick_native = _quick("reproduce", "reproduction.md", native=True)
+benchmark_quick = _quick("benchmark", "benchmark.md", native=False)
+benchmark_quick_native = _quick("benchmark", "benchmark.md", native=True)

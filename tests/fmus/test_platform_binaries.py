@@ -82,6 +82,15 @@ def _binary(binaries, version, model, platform):
     return path
 
 
+def _parsed(binaries, version, model, os_name, kind):
+    """(platform, lief binary) of each platform of `os_name`, each asserted to be of the `kind` its OS uses."""
+    for p in _platforms(version):
+        if p.os == os_name:
+            b = lief.parse(str(_binary(binaries, version, model, p)))
+            assert isinstance(b, kind), p.name
+            yield p, b
+
+
 def exports(path: Path) -> set[str]:
     """The names a loader finds in the binary (Mach-O names without the leading underscore of C symbols)."""
     b = lief.parse(str(path))
@@ -110,11 +119,7 @@ def test_every_platform_is_in_every_native_fmu(binaries, version):
 @pytest.mark.parametrize("version", VERSIONS)
 @pytest.mark.parametrize("model", MODELS)
 def test_windows_dlls_import_only_kernel32_and_the_c_runtime(binaries, version, model):
-    for p in _platforms(version):
-        if p.os != "windows":
-            continue
-        b = lief.parse(str(_binary(binaries, version, model, p)))
-        assert isinstance(b, lief.PE.Binary), p.name
+    for p, b in _parsed(binaries, version, model, "windows", lief.PE.Binary):
         assert b.header.machine.name == PE_MACHINE[p.name], (p.name, b.header.machine)
         dlls = [i.name for i in b.imports]
         assert "kernel32.dll" in {d.lower() for d in dlls}, dlls
@@ -124,11 +129,7 @@ def test_windows_dlls_import_only_kernel32_and_the_c_runtime(binaries, version, 
 @pytest.mark.parametrize("version", VERSIONS)
 @pytest.mark.parametrize("model", MODELS)
 def test_linux_libraries_need_only_libc_and_libm_of_glibc_2_17(binaries, version, model):
-    for p in _platforms(version):
-        if p.os != "linux":
-            continue
-        b = lief.parse(str(_binary(binaries, version, model, p)))
-        assert isinstance(b, lief.ELF.Binary), p.name
+    for p, b in _parsed(binaries, version, model, "linux", lief.ELF.Binary):
         assert b.header.machine_type.name == ELF_MACHINE[p.name], (p.name, b.header.machine_type)
         assert set(b.libraries) <= {"libc.so.6", "libm.so.6"}, (p.name, b.libraries)
         needed = {a.name for r in b.symbols_version_requirement for a in r.get_auxiliary_symbols()}
@@ -140,11 +141,7 @@ def test_linux_libraries_need_only_libc_and_libm_of_glibc_2_17(binaries, version
 @pytest.mark.parametrize("version", VERSIONS)
 @pytest.mark.parametrize("model", MODELS)
 def test_macos_dylibs_state_their_cpu_minimum_release_and_libsystem(binaries, version, model):
-    for p in _platforms(version):
-        if p.os != "darwin":
-            continue
-        b = lief.parse(str(_binary(binaries, version, model, p)))
-        assert isinstance(b, lief.MachO.Binary), p.name
+    for p, b in _parsed(binaries, version, model, "darwin", lief.MachO.Binary):
         assert b.header.cpu_type.name == MACHO_CPU[p.name], (p.name, b.header.cpu_type)
         assert b.has_build_version and b.build_version.platform.name == "MACOS", p.name
         minos = ".".join(str(x) for x in b.build_version.minos)

@@ -108,38 +108,34 @@ def test_theory_values():
             assert 0.015 < se300 < 0.025                           # why the plain average is not the check
 
 
+def assert_power_is_theory(out, c, iso, stop):
+    """The control-variate estimate within 3 % of the closed form and its standard error under 1 % of it; the
+    plain average within 4 standard errors of linear theory's."""
+    ref = closed_form(iso)
+    assert out["cv"] == pytest.approx(ref, rel=0.03)
+    assert out["se_cv"] < 0.01 * ref
+    _, se_plain = linear_theory(c, iso, t_avg=stop - T_DROP)
+    assert abs(out["plain"] - ref) < 4 * se_plain * ref
+
+
 def test_linear_damper_power_iso(fmu_dir):
     """Class C, 20 m/s, ISO convention: 50.5 W per corner."""
     stop = 245.0
-    out = damper_power(fmu_dir, 1500.0, True, seed=1, stop=stop)
-    ref = closed_form(True)
-    assert out["cv"] == pytest.approx(ref, rel=0.03)
-    assert out["se_cv"] < 0.01 * ref
-    _, se_plain = linear_theory(1500.0, True, t_avg=stop - T_DROP)
-    assert abs(out["plain"] - ref) < 4 * se_plain * ref
+    assert_power_is_theory(damper_power(fmu_dir, 1500.0, True, seed=1, stop=stop), 1500.0, True, stop)
 
 
 def test_linear_damper_power_eq43(fmu_dir):
     """Eq. 43 as printed (unit-intensity noise, iso_psd = false): twice, 101 W."""
     stop = 125.0
-    out = damper_power(fmu_dir, 1500.0, False, seed=2, stop=stop)
-    ref = closed_form(False)
-    assert out["cv"] == pytest.approx(ref, rel=0.03)
-    assert out["se_cv"] < 0.01 * ref
-    _, se_plain = linear_theory(1500.0, False, t_avg=stop - T_DROP)
-    assert abs(out["plain"] - ref) < 4 * se_plain * ref
+    assert_power_is_theory(damper_power(fmu_dir, 1500.0, False, seed=2, stop=stop), 1500.0, False, stop)
 
 
 def test_linear_damper_power_does_not_depend_on_damping(fmu_dir):
     """1000 and 3000 N s/m on the same road (common random numbers): both 50.5 W."""
     stop = 125.0
     outs = [damper_power(fmu_dir, c, True, seed=3, stop=stop) for c in (1000.0, 3000.0)]
-    ref = closed_form(True)
     for c, out in zip((1000.0, 3000.0), outs):
-        assert out["cv"] == pytest.approx(ref, rel=0.03)
-        assert out["se_cv"] < 0.01 * ref
-        _, se_plain = linear_theory(c, True, t_avg=stop - T_DROP)
-        assert abs(out["plain"] - ref) < 4 * se_plain * ref
+        assert_power_is_theory(out, c, True, stop)
     assert outs[0]["cv"] == pytest.approx(outs[1]["cv"], rel=0.03)
 
 
