@@ -344,6 +344,14 @@ def test_null_pointers(built):
     h.free()
 
 
+def _first_step_with_u(built, u):
+    """A new initialized instance whose first doStep (0 to 0.1 s) has input u: the host and the step's status."""
+    h = Host(built.guarded_dir, built.md)
+    h.init()
+    h.fmu.setReal([VR["u"]], [u])
+    return h, h.status(h.fmu.doStep, 0.0, 0.1)
+
+
 def test_discard_and_error_from_do_step(built):
     h = Host(built.guarded_dir, built.md)
     h.init()
@@ -357,16 +365,12 @@ def test_discard_and_error_from_do_step(built):
     assert h.status(h.fmu.doStep, 0.2, 0.1) == ERROR  # stepFailed: no doStep
     assert "fmi2DoStep is not allowed in state stepFailed" in h.texts(ERROR)
     h.free()
-    h = Host(built.guarded_dir, built.md)
-    h.init()
-    h.fmu.setReal([VR["u"]], [-2e9])
-    assert h.status(h.fmu.doStep, 0.0, 0.1) == ERROR
+    h, status = _first_step_with_u(built, -2e9)
+    assert status == ERROR
     assert "u = -2e+09 < -1e9: step failed" in h.texts(ERROR)
     h.free()
-    h = Host(built.guarded_dir, built.md)
-    h.init()
-    h.fmu.setReal([VR["u"]], [-2e6])
-    assert h.status(h.fmu.doStep, 0.0, 0.1) == DISCARD
+    h, status = _first_step_with_u(built, -2e6)
+    assert status == DISCARD
     h.fmu.terminate()  # allowed in stepFailed
     h.free()
 
@@ -385,16 +389,9 @@ def test_status_functions(built):
 
 FATAL_SCRIPT = textwrap.dedent("""
     import sys
-    from fmpy.fmi1 import FMICallException
     from fmpy.fmi2 import FMU2Slave
+    from tests.support.fmi import status_of as status
     unzipdir, guid = sys.argv[1], sys.argv[2]
-
-    def status(fn, *a):
-        try:
-            fn(*a)
-            return 0
-        except FMICallException as e:
-            return e.status
 
     s = FMU2Slave(guid=guid, unzipDirectory=unzipdir, modelIdentifier="GuardTestSlave",
                   instanceName="doomed")
@@ -422,7 +419,7 @@ FATAL_SCRIPT = textwrap.dedent("""
 
 def test_fatal_path_in_subprocess(built):
     proc = subprocess.run([sys.executable, "-c", FATAL_SCRIPT, built.guarded_dir, built.md.guid],
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=120, cwd=Path(__file__).resolve().parents[2])
     assert proc.returncode == 0, proc.stdout + proc.stderr
     keys = {"raise", "step", "terminate", "get", "reset", "freed", "fresh", "done"}
     lines = {w[0]: (w[1:] or [""])[0] for w in (ln.split(" ", 1) for ln in proc.stdout.splitlines())

@@ -9,7 +9,7 @@ from hers_fmu.hesa import damper_force, generator
 from hers_fmu.road import Road, RoadParams
 from hers_fmu.simulate import simulate
 from hers_fmu.vehicle import DEFAULT_CAR
-from tests.support.fmi import Instance
+from tests.support.fmi import Instance, random_steps
 
 C = ControllerParams()
 
@@ -54,11 +54,7 @@ def test_fmu_matches_library_with_every_signal(fmu_dir, law, custom):
     rng = np.random.default_rng(LAW_IDS[law])
     k_t = values.get("k_t", 1e5)
     try:
-        for k in range(150):
-            fd, vd, z2dot, z1dot, z2ddot, f_tire = (float(x) for x in rng.normal(0, [0.02, 0.05, 0.2, 0.3, 3, 600]))
-            for n, v in zip(("fd", "vd", "z2dot", "z1dot", "z2ddot", "F_tire"), (fd, vd, z2dot, z1dot, z2ddot, f_tire)):
-                inst.set(n, v)
-            inst.s.doStep(k * 1e-3, 1e-3)
+        for fd, vd, z2dot, z1dot, z2ddot, f_tire in random_steps(inst, rng, [0.02, 0.05, 0.2, 0.3, 3, 600], 150):
             i = command_current(law, Measurement(fd, vd, z2dot, z1dot, z2ddot, f_tire / k_t), c)
             f = damper_force(vd, i)
             assert inst.get("I") == pytest.approx(i, abs=1e-12)

@@ -4,7 +4,7 @@ import numpy as np
 
 from hers_fmu.control import ControllerParams, Measurement, command_current
 from hers_fmu.hesa import HesaParams, damper_force, force_slope
-from tests.support.fmi import Instance
+from tests.support.fmi import Instance, controller_variables, random_steps
 
 PUBLISHED_K_GEN = 0.2014
 
@@ -16,11 +16,7 @@ def test_controller_fmu_matches_library_on_a_soft_design(fmu_dir):
     rng = np.random.default_rng(7)
     c = ControllerParams()
     try:
-        for k in range(100):
-            fd, vd, z2dot, z1dot = (float(x) for x in rng.normal(0, [0.03, 0.3, 0.3, 0.5]))
-            for n, v in zip(("fd", "vd", "z2dot", "z1dot"), (fd, vd, z2dot, z1dot)):
-                inst.set(n, v)
-            inst.s.doStep(k * 1e-3, 1e-3)
+        for fd, vd, z2dot, z1dot in random_steps(inst, rng, [0.03, 0.3, 0.3, 0.5], 100):
             i = command_current("npc", Measurement(fd, vd, z2dot, z1dot), c, soft)
             assert inst.get("I") == i
             assert inst.get("F") == damper_force(vd, i, soft)
@@ -31,12 +27,8 @@ def test_controller_fmu_matches_library_on_a_soft_design(fmu_dir):
 
 def test_fd_scale_is_appended_after_every_other_variable(fmu_dir):
     """New variables go last: every value reference of the published interface stays where it was."""
-    from fmpy import read_model_description
-    md = read_model_description(str(fmu_dir / "HersController.fmu"))
-    names = [v.name for v in md.modelVariables]
-    # after the ideal damper's c_min and c_max, the variables added before it
-    assert names[-3:] == ["c_min", "c_max", "fd_scale"] and names[-4] == "current_feasible"
-    assert md.modelVariables[-1].valueReference == md.modelVariables[-2].valueReference + 1
-    v = md.modelVariables[-1]
+    variables = controller_variables(fmu_dir)  # after the ideal damper's c_min and c_max, the variables before it
+    assert variables[-1].valueReference == variables[-2].valueReference + 1
+    v = variables[-1]
     assert (v.causality, v.variability, v.unit, float(v.start), float(v.max)) == \
         ("parameter", "fixed", "1", 1.0, 10.0)

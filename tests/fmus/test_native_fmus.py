@@ -30,6 +30,7 @@ import pytest
 
 import hosts as M
 from hosts.native_host import compile_host, host_plan
+from tests.support.fmi import status_of
 from tests.support.native import MODELS, Model, Raw, bits, read_everything
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -317,15 +318,6 @@ def _fmu3(folder, name, messages):
     return s, {v.name: v.valueReference for v in md.modelVariables}
 
 
-def _status(fn, *args):
-    from fmpy.fmi1 import FMICallException
-    try:
-        fn(*args)
-        return 0
-    except FMICallException as e:
-        return e.status
-
-
 @pytest.mark.parametrize("name", MODELS)
 def test_fmi3_same_numbers_as_fmi2(native_fmu_dir, native3_fmu_dir, name):
     """The FMI 3.0 build runs the same model: every Real output bit for bit as the FMI 2.0 build."""
@@ -356,34 +348,34 @@ def test_fmi3_state_machine_and_errors(native3_fmu_dir):
     msgs = []
     s, vr = _fmu3(native3_fmu_dir, "HersController", msgs)
     try:
-        assert _status(s.doStep, 0.0, 1e-3) == 3 and "fmi3DoStep is not allowed in state instantiated" in msgs[-1][1]
+        assert status_of(s.doStep, 0.0, 1e-3) == 3 and "fmi3DoStep is not allowed in state instantiated" in msgs[-1][1]
         s.reset()
-        assert _status(s.setFloat64, [vr["alpha"]], [2.0]) == 3
+        assert status_of(s.setFloat64, [vr["alpha"]], [2.0]) == 3
         assert msgs[-1] == (3, "alpha must be in [0.0, 1.0] but was 2.0")  # the Python build's words
         s.reset()
-        assert _status(s.setFloat64, [vr["F"]], [1.0]) == 3 and "cannot be set" in msgs[-1][1]
+        assert status_of(s.setFloat64, [vr["F"]], [1.0]) == 3 and "cannot be set" in msgs[-1][1]
         s.reset()
         s.setFloat64([vr["c_ext"]], [9000.0])
         s.enterInitializationMode(startTime=0.0, stopTime=0.002)
-        assert _status(s.exitInitializationMode) == 3
+        assert status_of(s.exitInitializationMode) == 3
         assert "inst: Eq. 19 fit must be continuous at the extension edge" in msgs[-1][1]
         s.reset()
         s.enterInitializationMode(startTime=0.0, stopTime=0.002)
         s.exitInitializationMode()
-        assert _status(s.setFloat64, [vr["vd"]], [math.nan]) == 3 and "must be finite" in msgs[-1][1]
+        assert status_of(s.setFloat64, [vr["vd"]], [math.nan]) == 3 and "must be finite" in msgs[-1][1]
         s.reset()
         s.enterInitializationMode(startTime=0.0, stopTime=0.002)
         s.exitInitializationMode()
-        assert _status(s.doStep, 0.0, 0.0) == 3 and "communicationStepSize must be > 0" in msgs[-1][1]
+        assert status_of(s.doStep, 0.0, 0.0) == 3 and "communicationStepSize must be > 0" in msgs[-1][1]
         s.reset()
         s.enterInitializationMode(startTime=0.0, stopTime=0.002)
         s.exitInitializationMode()
         s.doStep(0.0, 1e-3)
         s.doStep(1e-3, 1e-3)
-        assert _status(s.doStep, 2e-3, 1e-3) == 3 and "past stopTime" in msgs[-1][1]
-        assert _status(s.getFloat64, [9999]) == 3 and "unknown value reference 9999" in msgs[-1][1]
-        assert _status(s.getFloat32, [0]) == 3
-        assert _status(s.enterEventMode) == 3
+        assert status_of(s.doStep, 2e-3, 1e-3) == 3 and "past stopTime" in msgs[-1][1]
+        assert status_of(s.getFloat64, [9999]) == 3 and "unknown value reference 9999" in msgs[-1][1]
+        assert status_of(s.getFloat32, [0]) == 3
+        assert status_of(s.enterEventMode) == 3
     finally:
         s.freeInstance()
 
@@ -412,7 +404,7 @@ def test_fmi3_state_restores_and_serialized_state_is_checked(native3_fmu_dir):
             assert again == first
         for bad, word in ((blob[:-4] + bytes([blob[-4] ^ 1]) + blob[-3:], "CRC-32 mismatch"),
                           (blob[:100], "another FMU"), (b"x" * 40, "bad header")):
-            assert _status(s.deserializeFMUState, bad) == 3 and word in msgs[-1][1]
+            assert status_of(s.deserializeFMUState, bad) == 3 and word in msgs[-1][1]
             s.reset()
     finally:
         s.freeInstance()
@@ -437,17 +429,17 @@ def test_fmi3_misuse_found_by_the_c_host(native3_fmu_dir):
     s, vr = _fmu3(native3_fmu_dir, "HersController", msgs)
     try:
         # D22: categories NULL with nCategories = 3
-        assert _status(s.fmi3SetDebugLogging, s.component, True, 3, None) == 3
+        assert status_of(s.fmi3SetDebugLogging, s.component, True, 3, None) == 3
         assert "categories is NULL but nCategories = 3" in msgs[-1][1]
         s.reset()
         # D23: a type with no variable, on the value reference of time (read type_names[-1])
-        assert _status(s.setInt8, [vr["time"]], [0]) == 3
+        assert status_of(s.setInt8, [vr["time"]], [0]) == 3
         assert msgs[-1][1].endswith("is the Float64 variable time, not of this type)")
         s.reset()
         s.enterInitializationMode(startTime=0.0)
         s.exitInitializationMode()
         # D27: an unknown value reference with no knowns
-        assert _status(s.getDirectionalDerivative, [9999], [], []) == 3
+        assert status_of(s.getDirectionalDerivative, [9999], [], []) == 3
         assert "unknown value reference 9999" in msgs[-1][1]
         s.reset()
         s.enterInitializationMode(startTime=0.0)
@@ -459,7 +451,7 @@ def test_fmi3_misuse_found_by_the_c_host(native3_fmu_dir):
         md = read_model_description(str(native3_fmu_dir / "HersController.fmu"))
         blob[-8:-4] = _fnv1a(md.guid).to_bytes(4, "big")
         blob[-4:] = zlib.crc32(bytes(blob[:-4])).to_bytes(4, "big")
-        assert _status(s.deserializeFMUState, bytes(blob)) == 3
+        assert status_of(s.deserializeFMUState, bytes(blob)) == 3
         assert "holds the time nan (it must be finite)" in msgs[-1][1]
     finally:
         s.freeInstance()

@@ -6,6 +6,40 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, calloc, free)
 
 
+def status_of(fn, *args):
+    """Call an fmpy method `fn` and return the FMI status (0 when it did not raise)."""
+    try:
+        fn(*args)
+        return 0
+    except FMICallException as e:
+        return e.status
+
+
+#: the controller's measured inputs, in the order of hers_fmu.control.Measurement
+MEASURED = ("fd", "vd", "z2dot", "z1dot", "z2ddot", "F_tire")
+
+
+def random_steps(inst, rng, sigmas, steps, h=1e-3):
+    """`steps` steps of h from t = 0, each after setting the first len(sigmas) MEASURED inputs to N(0, sigma)
+    draws of rng (one draw of all per step): yields the values set, as floats."""
+    for k in range(steps):
+        values = [float(x) for x in rng.normal(0, sigmas)]
+        for name, v in zip(MEASURED, values):
+            inst.set(name, v)
+        inst.s.doStep(k * h, h)
+        yield values
+
+
+def controller_variables(fmu_dir):
+    """HersController.fmu's model variables in declaration order, once asserted that the parameters added to the
+    published interface come last (value references stay put): the ideal damper's c_min and c_max, then the
+    HESA design's fd_scale, after current_feasible."""
+    md = read_model_description(str(fmu_dir / "HersController.fmu"))
+    names = [v.name for v in md.modelVariables]
+    assert names[-3:] == ["c_min", "c_max", "fd_scale"] and names[-4] == "current_feasible", names[-4:]
+    return md.modelVariables
+
+
 class Instance:
     """One FMU instance with a logger that keeps every message."""
 
@@ -45,13 +79,7 @@ class Instance:
         fn = {"Real": self.s.getReal, "Integer": self.s.getInteger, "Boolean": self.s.getBoolean}[v.type]
         return fn([v.valueReference])[0]
 
-    def status_of(self, fn, *args):
-        """Call `fn` and return the FMI status (0 when it did not raise)."""
-        try:
-            fn(*args)
-            return 0
-        except FMICallException as e:
-            return e.status
+    status_of = staticmethod(status_of)
 
     def close(self):
         try:
