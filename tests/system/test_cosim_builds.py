@@ -10,14 +10,6 @@ import hosts as M
 from tests.system.test_third_party import H, SCENARIOS, T, assert_same
 
 
-@pytest.fixture(scope="module")
-def cache():
-    from cosim.master import FmuCache
-    c = FmuCache()
-    yield c
-    c.close()
-
-
 @pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
 @pytest.mark.parametrize("scenario", list(SCENARIOS))
 def test_cosim_native_matches_cosim_pythonfmu(fmu_dir, native_fmu_dir, cache, algorithm, scenario):

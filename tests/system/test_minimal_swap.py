@@ -39,7 +39,7 @@ from fmpy.validation import validate_fmu
 import hosts as M
 from cosim.cli import main as cli
 from cosim.contract import LAW_NEEDS, MINIMAL_CONTRACT, ContractError, Coupling, CouplingWarning
-from cosim.master import FmuCache, Master
+from cosim.master import Master
 from cosim.run import run_variant
 from cosim.scenario import load_scenario
 from cosim.ssp import IMPLICIT_CONNECTIONS, PLAIN_CONNECTIONS, SSD_NS, System, read_ssp
@@ -59,20 +59,6 @@ LINEAR_OURS, LINEAR_THEIRS = {"damper": 1, "c_lin": 1500.0}, {"damping": 1500.0}
 @pytest.fixture(scope="module")
 def foreign(tmp_path_factory):
     return build_vendor_fmus(tmp_path_factory.mktemp("foreign"), names=tuple(SLOT))
-
-
-@pytest.fixture(scope="module")
-def cache():
-    c = FmuCache()
-    yield c
-    c.close()
-
-
-@pytest.fixture
-def sandbox(tmp_path):
-    with M.Sandbox(tmp_path) as box:
-        yield box
-    assert not box.leftovers, box.leftovers
 
 
 def _variables(fmu):

@@ -92,6 +92,32 @@ def _agreement(trace, ref):
     return out
 
 
+def one_component_ssp(container, work):
+    """An SSP whose one component is the container FMU (the way Ecos runs an FMU)."""
+    from cosim.ssp import write_system_ssp
+
+    return write_system_ssp(work / "container.ssp", {"HersSystem": container}, connections=[],
+                            name="HersSystemContainer")
+
+
+def assert_ecos_cli_matches_cosim(container, cosim_jacobi, work, preload):
+    """``taskset -c 0 ecos simulate`` (with LD_PRELOAD=libpython or with LD_PRELOAD removed) on the one-component
+    SSP, the parameters as an inline SSD ParameterSet (``--parameterSet scenario``): rc 0, and cosim's numbers to
+    the CSV's 6 decimals (``%f``; its row at t_k is before the step from t_k, so rows 0..n-1 agree to 5e-7)."""
+    ssp = one_component_ssp(container, work)
+    system = M.with_parameter_set(ssp, work / "HersSystemContainer", {"HersSystem": _container_values("random-lqr")})
+    binaries = M.ecos_binaries(work / "bin")
+    run = M.run_ecos_cli(system, H, T, work / "run", binaries["ecos"].parent, preload=preload, pin=True,
+                         extra=("--parameterSet", "scenario"))
+    assert run.returncode == 0, run.stderr[-2000:]
+    tr = M.read_ecos_csv(run.csv, H)
+    assert list(tr["step"]) == list(range(N))
+    ref = cosim_jacobi("random-lqr")
+    for s in OUTPUTS:
+        assert np.max(np.abs(tr[f"HersSystem.{s}"] - ref[s][:N])) <= 5.0000001e-7 + 1e-12 * np.max(np.abs(ref[s])), s
+    assert np.max(np.abs(tr["HersSystem.HersController.F"])) > 100.0  # it really ran (not a CSV of zeros)
+
+
 @pytest.mark.parametrize("scenario", list(SCENARIOS))
 def test_container_in_fmpy_matches_cosim_jacobi(built, cosim_jacobi, scenario):
     from fmpy import simulate_fmu
@@ -105,22 +131,11 @@ def test_container_in_fmpy_matches_cosim_jacobi(built, cosim_jacobi, scenario):
     assert all(d == 0.0 for d, _ in diffs.values()), diffs  # measured: bit for bit (see the docstring)
 
 
-@pytest.fixture
-def sandbox(tmp_path):
-    box = M.Sandbox(tmp_path)
-    with box:
-        yield box
-    assert not box.leftovers, box.leftovers
-
-
 @pytest.mark.parametrize("scenario", ["bump-npc", "random-lqr"])
 def test_container_in_ecos_matches_cosim_jacobi(built, cosim_jacobi, sandbox, scenario):
     """Ecos runs a one-component SSP holding the container, pinned to CPU 0; parameters with
     ``set_integer("HersSystem::Road.profile", ...)`` before init."""
-    from cosim.ssp import write_system_ssp
-
-    ssp = write_system_ssp(sandbox.work / "container.ssp", {"HersSystem": built / "HersSystem.fmu"}, connections=[],
-                           name="HersSystemContainer")
+    ssp = one_component_ssp(built / "HersSystem.fmu", sandbox.work)
     signals = [f"HersSystem.{s}" for s in OUTPUTS]
     tr = M.run_ecos(ssp, H, T, {"HersSystem": _container_values(scenario)}, signals=signals, pin=True)
     assert list(tr["step"]) == list(range(N + 1))
@@ -130,23 +145,8 @@ def test_container_in_ecos_matches_cosim_jacobi(built, cosim_jacobi, sandbox, sc
 
 def test_container_in_the_ecos_cli_with_libpython_preload(built, cosim_jacobi, sandbox):
     """A native host: ``LD_PRELOAD=libpython taskset -c 0 ecos simulate`` on the one-component SSP, the
-    parameters as an inline SSD ParameterSet (``--parameterSet scenario``). The CLI writes 6 decimals
-    (``%f``) and its row at t_k before the step from t_k, so rows 0..n-1 agree to 5e-7."""
-    from cosim.ssp import write_system_ssp
-
-    ssp = write_system_ssp(sandbox.work / "container.ssp", {"HersSystem": built / "HersSystem.fmu"}, connections=[],
-                           name="HersSystemContainer")
-    system = M.with_parameter_set(ssp, sandbox.work / "HersSystemContainer", {"HersSystem": _container_values("random-lqr")})
-    binaries = M.ecos_binaries(sandbox.work / "bin")
-    run = M.run_ecos_cli(system, H, T, sandbox.work / "run", binaries["ecos"].parent, preload=True, pin=True,
-                         extra=("--parameterSet", "scenario"))
-    assert run.returncode == 0, run.stderr[-2000:]
-    tr = M.read_ecos_csv(run.csv, H)
-    assert list(tr["step"]) == list(range(N))
-    ref = cosim_jacobi("random-lqr")
-    for s in OUTPUTS:
-        assert np.max(np.abs(tr[f"HersSystem.{s}"] - ref[s][:N])) <= 5.0000001e-7 + 1e-12 * np.max(np.abs(ref[s])), s
-    assert np.max(np.abs(tr["HersSystem.HersController.F"])) > 100.0  # it really ran
+    parameters as an inline SSD ParameterSet (``--parameterSet scenario``), to the CSV's 6 decimals."""
+    assert_ecos_cli_matches_cosim(built / "HersSystem.fmu", cosim_jacobi, sandbox.work, preload=True)
 
 
 def test_container_declares_the_parameters_and_outputs(built):

@@ -21,7 +21,8 @@ import numpy as np
 import pytest
 
 import hosts as M
-from tests.system.test_system_fmu import OUTPUTS, SCENARIOS, H, N, T, _agreement, _container_values, jacobi_runs
+from tests.system.test_system_fmu import (OUTPUTS, SCENARIOS, H, N, T, _agreement, _container_values,
+                                          assert_ecos_cli_matches_cosim, jacobi_runs, one_component_ssp)
 
 ROOT = Path(__file__).resolve().parents[2]
 VERSIONS = [2, 3]
@@ -58,21 +59,6 @@ def cosim_jacobi(native_fmu_dir):
         yield get
 
 
-@pytest.fixture
-def sandbox(tmp_path):
-    box = M.Sandbox(tmp_path)
-    with box:
-        yield box
-    assert not box.leftovers, box.leftovers
-
-
-def _one_component_ssp(container, work):
-    from cosim.ssp import write_system_ssp
-
-    return write_system_ssp(work / "container.ssp", {"HersSystem": container}, connections=[],
-                            name="HersSystemContainer")
-
-
 @pytest.mark.parametrize("scenario", list(SCENARIOS))
 @pytest.mark.parametrize("version", VERSIONS)
 def test_native_container_in_fmpy_matches_cosim_jacobi(containers, cosim_jacobi, version, scenario):
@@ -93,7 +79,7 @@ def test_native_container_in_fmpy_matches_cosim_jacobi(containers, cosim_jacobi,
 def test_native_container_in_ecospy_matches_cosim_jacobi(containers, cosim_jacobi, sandbox, version):
     """ecospy (Ecos's fmi4c loads FMI 2.0 and 3.0), the one-component SSP, pinned to CPU 0; the parameters with
     ``set_integer("HersSystem::Road.profile", ...)`` before init."""
-    ssp = _one_component_ssp(containers[version], sandbox.work)
+    ssp = one_component_ssp(containers[version], sandbox.work)
     tr = M.run_ecos(ssp, H, T, {"HersSystem": _container_values("random-lqr")},
                     signals=[f"HersSystem.{s}" for s in OUTPUTS], pin=True)
     assert list(tr["step"]) == list(range(N + 1))
@@ -105,19 +91,7 @@ def test_native_container_in_ecospy_matches_cosim_jacobi(containers, cosim_jacob
 def test_native_container_in_the_ecos_cli_without_preload(containers, cosim_jacobi, sandbox, version):
     """The ecos CLI, a host without Python, with LD_PRELOAD removed from its environment: rc 0, and cosim's numbers
     to the CSV's 6 decimals (``%f``; its row at t_k is before the step from t_k, so rows 0..n-1)."""
-    ssp = _one_component_ssp(containers[version], sandbox.work)
-    system = M.with_parameter_set(ssp, sandbox.work / "HersSystemContainer",
-                                  {"HersSystem": _container_values("random-lqr")})
-    binaries = M.ecos_binaries(sandbox.work / "bin")
-    run = M.run_ecos_cli(system, H, T, sandbox.work / "run", binaries["ecos"].parent, preload=False, pin=True,
-                         extra=("--parameterSet", "scenario"))
-    assert run.returncode == 0, run.stderr[-2000:]
-    tr = M.read_ecos_csv(run.csv, H)
-    assert list(tr["step"]) == list(range(N))
-    ref = cosim_jacobi("random-lqr")
-    for s in OUTPUTS:
-        assert np.max(np.abs(tr[f"HersSystem.{s}"] - ref[s][:N])) <= 5.0000001e-7 + 1e-12 * np.max(np.abs(ref[s])), s
-    assert np.max(np.abs(tr["HersSystem.HersController.F"])) > 100.0  # it really ran (not a CSV of zeros)
+    assert_ecos_cli_matches_cosim(containers[version], cosim_jacobi, sandbox.work, preload=False)
 
 
 def _binary_report(path):

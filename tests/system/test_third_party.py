@@ -58,15 +58,6 @@ def sandbox(tmp_path):
         yield box
 
 
-@pytest.fixture(scope="module")
-def cache():
-    from cosim.master import FmuCache
-
-    c = FmuCache()  # one extraction per FMU for all cosim runs of this module
-    yield c
-    c.close()
-
-
 @pytest.fixture(scope="module", params=["pythonfmu", "native"])
 def fmu_dir(request, fmu_dir, native_fmu_dir):
     """Every master runs the SSP of the pythonfmu FMUs and that of the native (C) FMUs."""

@@ -70,22 +70,6 @@ def systems(fmu_dir, vendor_fmus, tmp_path_factory):
     return {k: write_system_ssp(d / f"{k}.ssp", fmus, PLAIN_CONNECTIONS) for k, fmus in variants.items()}
 
 
-@pytest.fixture(scope="module")
-def cache():
-    from cosim.master import FmuCache
-
-    c = FmuCache()
-    yield c
-    c.close()
-
-
-@pytest.fixture
-def sandbox(tmp_path):
-    with M.Sandbox(tmp_path) as box:
-        yield box
-    assert not box.leftovers, box.leftovers
-
-
 def cosim(ssp, values, algorithm, cache, signals=LOOP_SIGNALS, h=H, t=T):
     return M.run_cosim(ssp, h, t, values, signals=signals, algorithm=algorithm, cache=cache)
 
