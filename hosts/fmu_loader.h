@@ -73,6 +73,27 @@ static inline void *lib_need(Lib lib, const char *name) {
 static inline void bind_fmi2(Lib fmu_loader_lib_, Fmi2Calls *calls) { FMI2_CALLS(FMU_LOADER_BIND) }
 static inline void bind_fmi3(Lib fmu_loader_lib_, Fmi3Calls *calls) { FMI3_CALLS(FMU_LOADER_BIND) }
 
+/* one value set by the call of its type, 0 Real (Float64), 1 Integer (Int32) or 2 Boolean, of FMI `version`
+ * (the calls of f2 or of f3): the status, and in *call the name of the function called */
+static inline int fmu_set_value(int version, const Fmi2Calls *f2, const Fmi3Calls *f3, void *c, int type,
+                                unsigned vr, double v, const char **call) {
+    if (version == 2) {
+        fmi2Integer i = (fmi2Integer)v;
+        fmi2Boolean b = v != 0.0 ? fmi2True : fmi2False;
+        if (type == 1) { *call = "fmi2SetInteger"; return (int)f2->fmi2SetInteger(c, &vr, 1, &i); }
+        if (type == 2) { *call = "fmi2SetBoolean"; return (int)f2->fmi2SetBoolean(c, &vr, 1, &b); }
+        *call = "fmi2SetReal";
+        return (int)f2->fmi2SetReal(c, &vr, 1, &v);
+    } else {
+        fmi3Int32 i = (fmi3Int32)v;
+        fmi3Boolean b = v != 0.0;
+        if (type == 1) { *call = "fmi3SetInt32"; return (int)f3->fmi3SetInt32(c, &vr, 1, &i, 1); }
+        if (type == 2) { *call = "fmi3SetBoolean"; return (int)f3->fmi3SetBoolean(c, &vr, 1, &b, 1); }
+        *call = "fmi3SetFloat64";
+        return (int)f3->fmi3SetFloat64(c, &vr, 1, &v, 1);
+    }
+}
+
 /* the library at `path`, opened; one that does not load stops the host */
 static inline Lib lib_load(const char *path) {
     Lib lib = lib_open(path);

@@ -52,7 +52,7 @@
 #define MAX_TABLES 8
 #define MAX_COLUMNS 64
 
-enum { T_REAL, T_INT, T_BOOL };
+enum { T_REAL, T_INT, T_BOOL }; /* the type codes of fmu_set_value */
 
 #if defined(_WIN32)
 static double wall_us(void) {
@@ -182,23 +182,9 @@ static void set_real(Fmu *f, unsigned vr, double x) {
 }
 
 static void set_value(Fmu *f, const Value *v) {
-    if (v->type == T_REAL) {
-        set_real(f, v->vr, v->value);
-    } else if (v->type == T_INT) {
-        if (f->version == 2) {
-            fmi2Integer x = (fmi2Integer)v->value;
-            check(f->f2.fmi2SetInteger(f->c, &v->vr, 1, &x), f, "fmi2SetInteger");
-        } else {
-            fmi3Int32 x = (fmi3Int32)v->value;
-            check(f->f3.fmi3SetInt32(f->c, &v->vr, 1, &x, 1), f, "fmi3SetInt32");
-        }
-    } else if (f->version == 2) {
-        fmi2Boolean x = v->value != 0.0 ? fmi2True : fmi2False;
-        check(f->f2.fmi2SetBoolean(f->c, &v->vr, 1, &x), f, "fmi2SetBoolean");
-    } else {
-        fmi3Boolean x = v->value != 0.0;
-        check(f->f3.fmi3SetBoolean(f->c, &v->vr, 1, &x, 1), f, "fmi3SetBoolean");
-    }
+    const char *call;
+    int status = fmu_set_value(f->version, &f->f2, &f->f3, f->c, v->type, v->vr, v->value, &call);
+    check(status, f, call);
 }
 
 static void print_record(int i) {

@@ -494,22 +494,9 @@ static void bind_api(void) {
 }
 
 static void set_param(int i) {
-    unsigned vr = P.param_vr[i];
-    double v = P.param_value[i];
-    char t = P.param_type[i];
-    if (P.fmi == 2) {
-        fmi2Integer iv = (fmi2Integer)v;
-        fmi2Boolean bv = v != 0.0;
-        if (t == 'R') CHECK("fmi2SetReal", A2.fmi2SetReal(inst, &vr, 1, &v));
-        if (t == 'I') CHECK("fmi2SetInteger", A2.fmi2SetInteger(inst, &vr, 1, &iv));
-        if (t == 'B') CHECK("fmi2SetBoolean", A2.fmi2SetBoolean(inst, &vr, 1, &bv));
-    } else {
-        fmi3Int32 iv = (fmi3Int32)v;
-        fmi3Boolean bv = v != 0.0;
-        if (t == 'R') CHECK("fmi3SetFloat64", A3.fmi3SetFloat64(inst, &vr, 1, &v, 1));
-        if (t == 'I') CHECK("fmi3SetInt32", A3.fmi3SetInt32(inst, &vr, 1, &iv, 1));
-        if (t == 'B') CHECK("fmi3SetBoolean", A3.fmi3SetBoolean(inst, &vr, 1, &bv, 1));
-    }
+    const char *call;
+    int st = fmu_set_value(P.fmi, &A2, &A3, inst, type_index(P.param_type[i]), P.param_vr[i], P.param_value[i], &call);
+    CHECK(call, st);
 }
 
 static void instantiate(void) {
