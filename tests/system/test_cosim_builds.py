@@ -6,16 +6,8 @@ build, 0.5 s of the bump and of the random road at h = 1 ms, every Real output w
 """
 import pytest
 
-from tests.support import masters as M
+import hosts as M
 from tests.system.test_third_party import H, SCENARIOS, T, assert_same
-
-
-@pytest.fixture(scope="module")
-def cache():
-    from cosim.master import FmuCache
-    c = FmuCache()
-    yield c
-    c.close()
 
 
 @pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])

@@ -35,7 +35,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 import pytest
 
-from tests.support import masters as M
+import hosts as M
 from cosim.ssp import PLAIN_CONNECTIONS, SSD_NS, write_system_ssp
 from fmpy.validation import validate_fmu
 from tests.fixtures.vendor.build_vendor import build_vendor_fmus
@@ -68,22 +68,6 @@ def systems(fmu_dir, vendor_fmus, tmp_path_factory):
                             HersController=vendor_fmus["LinearDamper"]),
     }
     return {k: write_system_ssp(d / f"{k}.ssp", fmus, PLAIN_CONNECTIONS) for k, fmus in variants.items()}
-
-
-@pytest.fixture(scope="module")
-def cache():
-    from cosim.master import FmuCache
-
-    c = FmuCache()
-    yield c
-    c.close()
-
-
-@pytest.fixture
-def sandbox(tmp_path):
-    with M.Sandbox(tmp_path) as box:
-        yield box
-    assert not box.leftovers, box.leftovers
 
 
 def cosim(ssp, values, algorithm, cache, signals=LOOP_SIGNALS, h=H, t=T):
