@@ -8,9 +8,10 @@ The builds and plans for every platform the FMUs ship (wine, qemu) are tests/sup
 from __future__ import annotations
 
 import subprocess
-import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
+
+from hers_io import model_description
 
 __all__ = ["HOST_SOURCE", "Model", "compile_host", "host_plan"]
 
@@ -21,18 +22,11 @@ class Model:
     """The variables of a modelDescription.xml (FMI 2.0), parsed here."""
 
     def __init__(self, fmu: Path):
-        with zipfile.ZipFile(fmu) as z:
-            root = ET.fromstring(z.read("modelDescription.xml"))
+        md = model_description.read(fmu)
         self.path = Path(fmu)
-        self.name = root.get("modelName")
-        self.guid = root.get("guid")
-        self.ident = root.find("CoSimulation").get("modelIdentifier")
-        self.vars = []
-        for sv in root.find("ModelVariables"):
-            el = next(c for c in sv if c.tag in ("Real", "Integer", "Boolean"))
-            self.vars.append(dict(name=sv.get("name"), vr=int(sv.get("valueReference")), type=el.tag,
-                                  causality=sv.get("causality"), start=el.get("start"), min=el.get("min"),
-                                  max=el.get("max")))
+        self.name, self.guid, self.ident = md.model_name, md.guid, md.model_identifier
+        self.vars = [dict(name=v.name, vr=v.value_reference, type=v.type, causality=v.causality, start=v.start,
+                          min=v.min, max=v.max) for v in md.variables if v.type in ("Real", "Integer", "Boolean")]
         self.by_name = {v["name"]: v for v in self.vars}
         self.of_type = {t: [v for v in self.vars if v["type"] == t] for t in ("Real", "Integer", "Boolean")}
 

@@ -11,10 +11,11 @@ from __future__ import annotations
 import math
 import re
 import subprocess
-import xml.etree.ElementTree as ET
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from hers_io import model_description
 
 __all__ = ["Host", "build_host", "Var", "Fmu", "unpack", "plan", "scenarios", "BENCH_PARAMS", "Result", "run",
            "parse", "PHASES"]
@@ -74,27 +75,20 @@ class Fmu:
 def unpack(fmu: Path, version: int, dest: Path) -> Fmu:
     """The binary of this machine and the model description of a native FMU; the enumerations
     (`controller_npc` ...) from its sources/model_interface.h."""
+    md = model_description.read(fmu)
+    so = f"binaries/{PLATFORM[version]}/{md.model_identifier}.so"
+    dest.mkdir(parents=True, exist_ok=True)
+    binary = dest / f"{md.model_identifier}-fmi{version}.so"
     with zipfile.ZipFile(fmu) as z:
-        root = ET.fromstring(z.read("modelDescription.xml"))
-        ident = root.find("CoSimulation").get("modelIdentifier")
-        so = f"binaries/{PLATFORM[version]}/{ident}.so"
-        dest.mkdir(parents=True, exist_ok=True)
-        binary = dest / f"{ident}-fmi{version}.so"
         binary.write_bytes(z.read(so))
         header = z.read("sources/model_interface.h").decode()
-    guid = root.get("guid") if version == 2 else root.get("instantiationToken")
-    out = []
-    for sv in root.find("ModelVariables"):
-        el = next(iter(sv), None) if version == 2 else sv
-        if el is None or el.tag not in TYPE_CODE:
-            continue
-        out.append(Var(sv.get("name"), int(sv.get("valueReference")), TYPE_CODE[el.tag], sv.get("causality"),
-                       el.get("start")))
+    out = [Var(v.name, v.value_reference, TYPE_CODE[v.type], v.causality, v.start) for v in md.variables
+           if v.type in TYPE_CODE]
     enums: dict[str, dict[str, int]] = {}
     for family, member, value in re.findall(r"#define ([a-z]+)_(\w+) (\d+)\n", header):
         if any(v.name == family for v in out):
             enums.setdefault(family, {})[member] = int(value)
-    return Fmu(Path(fmu), version, ident, guid, binary, out, enums)
+    return Fmu(Path(fmu), version, md.model_identifier, md.guid, binary, out, enums)
 
 
 # ------------------------------------------------------------------------------------------------ scenarios

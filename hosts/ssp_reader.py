@@ -11,6 +11,8 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
+from hers_io import model_description
+
 __all__ = ["SSD_NS", "SSC_NS", "OSP_NS", "open_ssp", "component_file", "read_system", "output_signals"]
 
 SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
@@ -56,15 +58,9 @@ def read_system(ssp):
     for comp in root.iter(f"{{{SSD_NS}}}Component"):
         src = comp.get("source")
         with zipfile.ZipFile(io.BytesIO(fmu_bytes(component_file(src)))) as z:
-            md = ET.fromstring(z.read("modelDescription.xml"))
-        variables = {}
-        for sv in md.iter("ScalarVariable"):
-            kind = next(iter(sv)).tag  # Real | Integer | Boolean | String | Enumeration
-            variables[sv.get("name")] = (kind, sv.get("causality", "local"))
-        if md.get("fmiVersion", "").startswith("3."):  # FMI 3.0: one element per variable, named by its type
-            for sv in md.find("ModelVariables"):
-                kind = _FMI3_KINDS.get(sv.tag, sv.tag)
-                variables[sv.get("name")] = (kind, sv.get("causality", "local"))
+            md = model_description.read(z.read("modelDescription.xml"))
+        # FMI 2.0: Real | Integer | Boolean | String | Enumeration; FMI 3.0 as those names
+        variables = {v.name: (_FMI3_KINDS.get(v.type, v.type), v.causality) for v in md.variables}
         out[comp.get("name")] = {"source": src, "variables": variables}
     return out
 
