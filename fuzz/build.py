@@ -49,6 +49,9 @@ from fuzz.model_table import write_table  # noqa: E402
 HERE = Path(__file__).resolve().parent
 CORPUS = HERE / "corpus"
 SUPPRESSIONS = HERE / "lsan_cpython.supp"
+#: the host code both engines share (fuzz/fmi_host.h), and where hers_hash.h (CRC-32, FNV-1a) lives
+HOST_SOURCES = ("fmi_host.c", "fmi_host_calls.c")
+HASH_DIR = ROOT / "fmus" / "native" / "src"
 
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g",
             "-O1"]
@@ -110,9 +113,10 @@ def build_tools(out: Path, coverage: bool = False, fmi_version: int = 2) -> dict
     out = Path(out) / "bin"
     out.mkdir(parents=True, exist_ok=True)
     cc, inc = clang(), find_fmi2_headers()
-    common = [cc, "-std=c99", "-Wall", "-Wextra", "-Wno-unused-parameter", f"-I{inc}", f"-I{HERE}"]
-    # the engine of the FMI version and the host code both versions share (fuzz/fmi_host.h)
-    engine = [str(HERE / f"{v}_engine.c"), str(HERE / "fmi_host.c")]
+    common = [cc, "-std=c99", "-Wall", "-Wextra", "-Wno-unused-parameter", f"-I{inc}", f"-I{HERE}",
+              f"-I{HASH_DIR}"]
+    # the engine of the FMI version (its API table and oracle) over the host both versions share
+    engine = [str(HERE / f"{v}_engine.c"), *(str(HERE / f) for f in HOST_SOURCES)]
     tools = {"harness": out / f"{v}_harness"}
     # libstdc++ loaded at start-up: ASan's __cxa_throw interceptor must find it before pythonfmu's C++
     # library (dlopen'ed later) throws

@@ -1,38 +1,44 @@
 /*
- * fmi3_engine.c - see fmi3_engine.h.  C99 + POSIX (dlopen); built by fuzz/build.py with clang and
- * -fsanitize=address,undefined (LeakSanitizer is part of ASan on Linux).
+ * fmi3_engine.c - a hostile FMI 3.0 co-simulation host with an oracle: the FMI 3.0 API table, the oracle
+ * and the calls only FMI 3.0 has, over the host both versions share (fmi_host.h).  C99 + POSIX (dlopen);
+ * built by fuzz/build.py with clang and -fsanitize=address,undefined into fmi3_harness and fmi3_fuzz.
  *
- * The FMI 3.0 counterpart of fmi2_engine.c, laid out the same way and reading the same target.tbl
- * format: target.tbl reader; loading; host callbacks (a logger that validates every message); the
- * oracle (check()); one h_* function per FMI call with explicit arguments, used both by the fuzz
- * decoder (engine_run) and by the deterministic battery (engine_battery); end-of-sequence accounting;
- * instantiate/free cycles.  The byte reader, the value tables, the FMU-state bookkeeping and the
- * serialized-state mutations are those of fmi2_engine.c (kept in step by hand: the FMI 2.0 engine is
- * left as it is), with the FMI 3.0 names, types and rules.
+ * A target is a directory laid out like an unzipped FMU, plus target.tbl (fuzz/model_table.py):
+ *     target.tbl, modelDescription.xml, resources/, binaries/x86_64-linux/<modelIdentifier>.so
+ * The engine dlopens the binary, resolves every fmi3 function and drives it.  It knows the FMU only
+ * through target.tbl (fmiVersion 3.x), so any FMI 3.0 co-simulation FMU built with the sanitizers is a
+ * target.
+ *
+ * Every call is checked against FMI 3.0 (section 2.2.3 statuses; section 4.2 and figure "state machine
+ * for co-simulation": instantiated, initialization mode, event mode (only with hasEventMode and
+ * eventModeUsed), step mode, terminated) and the project's contract (docs/robustness.md): a status of
+ * the fmi3Status enumeration; fmi3Error for a call the state machine does not allow and for invalid
+ * arguments (NaN/inf Float64, unknown value references, variables that may not be set, NULL arrays,
+ * nValues != nValueReferences, bad step sizes, a step past stopTime, the functions of interfaces and
+ * capabilities the FMU does not declare); fmi3Discard leaves the state as it was; a message with every
+ * fmi3Discard/Error/Fatal and none of status fmi3Discard or worse with fmi3OK; fmi3DoStep's
+ * out-arguments set to valid booleans, lastSuccessfulTime = t + h after a full step; values that read
+ * back bit for bit what was last set (also after fmi3SetFMUState), the independent variable reading the
+ * time the host gave; every FMU state freed with its instance (LeakSanitizer).  A violation prints the
+ * last calls and aborts, which the sanitizers and libFuzzer report like a crash.
  */
 #define _GNU_SOURCE
-#include "fmi3_engine.h"
+#include "fmi_host.h"
 
 #include <dlfcn.h>
 #include <float.h>
-#include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
-#define NSLOTS 3  /* instances alive at once */
-#define NSTATES 4 /* FMU states held by the host */
-#define NBLOBS 3  /* serialized states held by the host */
-#define MAXN 8    /* value references per get/set call */
+#include "fmi3FunctionTypes.h"
 
 const char engine_tag[] = "fmi3";
 
-static Model M;
 static void *g_fmu_handle;
+static int g_inst_counter;
 
 /* ================================================================ the API of the FMU */
 #define FMI3_FUNCTIONS(X)                                                                                   \
@@ -57,118 +63,31 @@ static void *g_fmu_handle;
 static struct { FMI3_FUNCTIONS(MEMBER) } A;
 #undef MEMBER
 
-/* ================================================================ failures */
-
-/* ================================================================ target.tbl */
+/* ================================================================ loading */
+/* the four types the engine sets and reads back (T_*), then the other FMI 3.0 types, called as "other" */
+enum { VT_F32 = T_MAIN, VT_I8, VT_U8, VT_I16, VT_U16, VT_U32, VT_I64, VT_U64, VT_BIN, VT_CLOCK, VT_N };
 static const char *const TYPE_NAMES[VT_N] = {"Float64", "Int32",  "Boolean", "String", "Float32",
                                              "Int8",    "UInt8",  "Int16",   "UInt16", "UInt32",
                                              "Int64",   "UInt64", "Binary",  "Clock"};
-static const char *const CAUS_NAMES[7] = {"parameter", "calculatedParameter", "input", "output", "local",
-                                          "independent", "structuralParameter"};
 
-static void read_table(const char *dir) {
-    char path[2200], line[8192];
-    FILE *f;
-    int cap = 0;
-    snprintf(path, sizeof path, "%s/target.tbl", dir);
-    f = fopen(path, "r");
-    if (f == NULL) host_fail_setup("cannot open %s", path);
-    memset(&M, 0, sizeof M);
-    host_identifier = M.identifier;
-    M.time_index = -1;
-    snprintf(M.dir, sizeof M.dir, "%s", dir);
-    while (fgets(line, sizeof line, f)) {
-        char k[64], a[4096], b[64], c[64], d[64], e[64], g[4096], h[64], i2[64], n[4096];
-        line[strcspn(line, "\r\n")] = '\0';
-        if (sscanf(line, "%63s", k) != 1) continue;
-        if (strcmp(k, "fmiVersion") == 0) {
-            if (sscanf(line, "%*s %63s", a) != 1 || strncmp(a, "3.", 2) != 0)
-                host_fail_setup("%s: this engine drives FMI 3.0 only (fmiVersion %s)", path, a);
-        } else if (strcmp(k, "modelIdentifier") == 0) {
-            sscanf(line, "%*s %255s", M.identifier);
-        } else if (strcmp(k, "guid") == 0) {
-            sscanf(line, "%*s %4095s", a);
-            host_unhex(a, M.token, sizeof M.token);
-        } else if (strcmp(k, "flag") == 0) {
-            int v = 0;
-            sscanf(line, "%*s %63s %d", a, &v);
-            if (strcmp(a, "canGetAndSetFMUstate") == 0) M.can_get_set = v;
-            else if (strcmp(a, "canSerializeFMUstate") == 0) M.can_serialize = v;
-            else if (strcmp(a, "providesDirectionalDerivative") == 0) M.provides_dd = v;
-            else if (strcmp(a, "maxOutputDerivativeOrder") == 0) M.max_out_der = v;
-            else if (strcmp(a, "hasEventMode") == 0) M.has_event_mode = v;
-            else if (strcmp(a, "modelExchange") == 0) M.has_me = v;
-            else if (strcmp(a, "scheduledExecution") == 0) M.has_se = v;
-        } else if (strcmp(k, "category") == 0) {
-            if (M.ncat < 16 && sscanf(line, "%*s %4095s", a) == 1) host_unhex(a, M.cats[M.ncat++], sizeof M.cats[0]);
-        } else if (strcmp(k, "var") == 0) {
-            EVar *v;
-            if (sscanf(line, "%*s %63s %4095s %63s %63s %63s %4095s %63s %63s %4095s", b, a, c, d, e, g, h, i2,
-                       n) != 9)
-                host_fail_setup("%s: bad line: %s", path, line);
-            if (M.nvars == cap) {
-                cap = cap ? 2 * cap : 64;
-                M.vars = (EVar *)realloc(M.vars, (size_t)cap * sizeof *M.vars);
-                if (M.vars == NULL) host_fail_setup("out of memory");
-            }
-            v = &M.vars[M.nvars];
-            memset(v, 0, sizeof *v);
-            v->type = host_lookup(b, TYPE_NAMES, VT_N);
-            v->causality = host_lookup(c, CAUS_NAMES, 7);
-            v->variability = host_lookup(d, host_variability_names, 5);
-            v->initial = host_lookup(e, host_initial_names, 4);
-            if (v->type < 0) continue; /* Enumeration (an Int64 in FMI 3.0) and others: not driven */
-            if (v->causality < 0 || v->variability < 0 || v->initial < 0)
-                host_fail_setup("%s: bad line: %s", path, line);
-            v->vr = (fmi3ValueReference)strtoul(a, NULL, 10);
-            if (strcmp(g, "-") != 0) {
-                v->has_start = 1;
-                if (v->type == VT_STR || v->type == VT_BIN) {
-                    v->start_str = (char *)malloc(strlen(g) / 2 + 2);
-                    if (v->start_str == NULL) host_fail_setup("out of memory");
-                    host_unhex(g, v->start_str, strlen(g) / 2 + 2);
-                } else {
-                    v->start = strtod(g, NULL);
-                }
-            }
-            if (strcmp(h, "-") != 0) v->has_min = 1, v->min = strtod(h, NULL);
-            if (strcmp(i2, "-") != 0) v->has_max = 1, v->max = strtod(i2, NULL);
-            host_unhex(n, v->name, sizeof v->name);
-            if (v->causality == CA_INDEPENDENT) M.time_index = M.nvars;
-            if (v->causality == CA_STRUCTURAL) M.n_structural++;
-            if (M.n_by_type[v->type] == MAX_VARS_PER_TYPE)
-                host_fail_setup("%s: more than %d variables of type %s", path, MAX_VARS_PER_TYPE, b);
-            M.by_type[v->type][M.n_by_type[v->type]++] = M.nvars;
-            M.nvars++;
-        } else if (strcmp(k, "option") == 0) {
-            if (sscanf(line, "%*s %63s %4095s", b, a) != 2) continue;
-            if (strcmp(b, "stateformat") == 0) M.state_magic = strcmp(a, "hgs3") == 0 ? 0x48475333u : 0u;
-            else if (strcmp(b, "foreign") == 0) M.foreign = atoi(a);
-            else if (strcmp(b, "utf8") == 0) M.utf8 = atoi(a);
-        }
-    }
-    fclose(f);
-    if (M.identifier[0] == '\0' || M.token[0] == '\0') host_fail_setup("%s lacks modelIdentifier or token", path);
-    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/x86_64-linux/%s.so", dir, M.identifier);
-    snprintf(M.resource_path, sizeof M.resource_path, "%s/resources/", dir); /* FMI 3.0: a path, '/' last */
-}
+static void state_rules(void);
 
-/* ================================================================ loading */
 void engine_load(const char *target_dir) {
-    read_table(target_dir);
+    host_read_table(target_dir, 3, TYPE_NAMES, VT_N, 7, 1);
+    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/x86_64-linux/%s.so", M.dir, M.identifier);
+    snprintf(M.resource, sizeof M.resource, "%s/resources/", M.dir); /* FMI 3.0: a path, '/' last */
     g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
     if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
 #define RESOLVE(f)                                                                 \
     {                                                                              \
         void *p = dlsym(g_fmu_handle, "fmi3" #f);                                  \
-        if (p == NULL) host_fail_setup("%s does not export fmi3" #f, M.so_path);        \
+        if (p == NULL) host_fail_setup("%s does not export fmi3" #f, M.so_path);   \
         memcpy((void *)&A.f, &p, sizeof p);                                        \
     }
     FMI3_FUNCTIONS(RESOLVE)
 #undef RESOLVE
+    state_rules();
 }
-
-const Model *engine_model(void) { return &M; }
 
 const char *engine_identifier(void) { return M.identifier; }
 
@@ -178,11 +97,25 @@ void engine_warm_up(void) { engine_run((const uint8_t *)"\x18\x00\x00", 3, 8); }
 
 void engine_shutdown(void) {}
 
+/* ================================================================ the FMU's functions, for the host */
+void api_free_instance(void *c) { A.FreeInstance(c); }
+int api_set_debug(void *c, int on, size_t n, const char *const *cats) {
+    return A.SetDebugLogging(c, on ? true : false, n, cats);
+}
+int api_get_state(void *c, void **st) { return A.GetFMUState(c, st); }
+int api_set_state(void *c, void *st) { return A.SetFMUState(c, st); }
+int api_free_state(void *c, void **st) { return A.FreeFMUState(c, st); }
+int api_ser_size(void *c, void *st, size_t *size) { return A.SerializedFMUStateSize(c, st, size); }
+int api_serialize(void *c, void *st, uint8_t *buf, size_t n) { return A.SerializeFMUState(c, st, buf, n); }
+int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {
+    return A.DeserializeFMUState(c, buf, n, st);
+}
+
 /* ================================================================ oracle state */
-enum { ST_INST = 1, ST_INIT = 2, ST_EVENT = 4, ST_STEP = 8, ST_TERM = 16, ST_ERR = 32, ST_FATAL = 64 };
+enum { ST_EVENT = 4, ST_STEP = 8 }; /* eventMode, stepMode (the others: fmi_host.h) */
 #define ST_LIVE (ST_INST | ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR)
 
-static const char *st_name(int s) {
+const char *st_name(int s) {
     switch (s) {
     case ST_INST: return "instantiated";
     case ST_INIT: return "initializationMode";
@@ -193,47 +126,6 @@ static const char *st_name(int s) {
     case ST_FATAL: return "fatal";
     default: return "?";
     }
-}
-
-typedef struct {
-    int live, state, cbmode, event_mode, early_return, stop_defined, time_known;
-    double stop, t_next, time;
-    fmi3Instance c;
-    char name[64];
-    int msgs, worst_msg; /* messages of the current call */
-    Known *known;        /* per variable: the value last set successfully */
-} Slot;
-
-typedef struct {
-    int used, owner, taken, tainted, time_known;
-    double time;
-    fmi3FMUState s;
-    Known *snap;
-} HState;
-
-typedef struct {
-    int used, taken, time_known;
-    double time;
-    uint8_t *d;
-    size_t n;
-    Known *snap;
-} Blob;
-
-static Slot g_slot[NSLOTS];
-static HState g_state[NSTATES];
-static Blob g_blob[NBLOBS];
-static int g_inst_counter;
-
-static const EVar *var_of(int type, fmi3ValueReference vr, int *index) {
-    int j;
-    for (j = 0; j < M.n_by_type[type]; j++) {
-        const EVar *v = &M.vars[M.by_type[type][j]];
-        if (v->vr == vr) {
-            if (index) *index = M.by_type[type][j];
-            return v;
-        }
-    }
-    return NULL;
 }
 
 /* FMI 3.0 section 2.2.6.1 (which variables may be set in which state), with the project's contract
@@ -248,10 +140,6 @@ static int may_set(const EVar *v, int state) {
     case ST_STEP: return v->causality == CA_INPUT || (v->causality == CA_PARAMETER && v->variability == VA_TUNABLE);
     default: return 0;
     }
-}
-
-static int tracked(const EVar *v) {
-    return (v->causality == CA_INPUT || v->causality == CA_PARAMETER) && v->variability != VA_CONSTANT;
 }
 
 /* ================================================================ host callbacks */
@@ -270,64 +158,66 @@ static void host_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3Stri
 }
 
 /* ================================================================ the oracle */
-typedef enum {
-    F_INSTANTIATE, F_FREE, F_DEBUG, F_ENTER_INIT, F_EXIT_INIT, F_ENTER_EVENT, F_ENTER_STEP, F_UPDATE_DISCRETE,
-    F_EVALUATE_DISCRETE, F_ENTER_CONF, F_EXIT_CONF, F_TERMINATE, F_RESET, F_GET, F_SET, F_GET_OTHER, F_SET_OTHER,
-    F_GET_STATE, F_SET_STATE, F_FREE_STATE, F_SER_SIZE, F_SER, F_DESER, F_DIR_DER, F_ADJ_DER, F_OUT_DER,
-    F_DEPENDENCIES, F_CLOCKS, F_ME, F_SE, F_DO_STEP, F_N
-} Fn;
+enum {
+    F_ENTER_INIT = F_HOST_N, F_ENTER_EVENT, F_ENTER_STEP, F_UPDATE_DISCRETE, F_EVALUATE_DISCRETE, F_ENTER_CONF,
+    F_EXIT_CONF, F_GET, F_SET, F_GET_OTHER, F_SET_OTHER, F_DIR_DER, F_ADJ_DER, F_OUT_DER, F_DEPENDENCIES,
+    F_CLOCKS, F_ME, F_SE, F_N
+};
 
+#define GETTABLE (ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR)
+#define SETTABLE (ST_INST | ST_INIT | ST_EVENT | ST_STEP)
 static struct {
     const char *name;
     int mask;
 } FN[F_N] = {
-    {"fmi3InstantiateCoSimulation", 0},
-    {"fmi3FreeInstance", ST_LIVE | ST_FATAL},
-    {"fmi3SetDebugLogging", ST_LIVE},
-    {"fmi3EnterInitializationMode", ST_INST},
-    {"fmi3ExitInitializationMode", ST_INIT},
-    {"fmi3EnterEventMode", ST_STEP},            /* only with hasEventMode and eventModeUsed: engine_load */
-    {"fmi3EnterStepMode", ST_EVENT},
-    {"fmi3UpdateDiscreteStates", ST_EVENT},
-    {"fmi3EvaluateDiscreteStates", ST_EVENT},
-    {"fmi3EnterConfigurationMode", ST_INST | ST_STEP}, /* only with structural parameters */
-    {"fmi3ExitConfigurationMode", 0},          /* configuration mode is never entered here */
-    {"fmi3Terminate", ST_STEP | ST_EVENT},
-    {"fmi3Reset", ST_LIVE},
-    {"fmi3Get<Type>", ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR},
-    {"fmi3Set<Type>", ST_INST | ST_INIT | ST_EVENT | ST_STEP},
-    {"fmi3Get<other type>", ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR},
-    {"fmi3Set<other type>", ST_INST | ST_INIT | ST_EVENT | ST_STEP},
-    {"fmi3GetFMUState", ST_LIVE},
-    {"fmi3SetFMUState", ST_LIVE},
-    {"fmi3FreeFMUState", ST_LIVE},
-    {"fmi3SerializedFMUStateSize", ST_LIVE},
-    {"fmi3SerializeFMUState", ST_LIVE},
-    {"fmi3DeserializeFMUState", ST_LIVE},
-    {"fmi3GetDirectionalDerivative", ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR},
-    {"fmi3GetAdjointDerivative", ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR},
-    {"fmi3GetOutputDerivatives", ST_STEP | ST_TERM | ST_ERR},
-    {"fmi3Get(NumberOf)VariableDependencies", ST_LIVE},
-    {"clock, interval and shift functions", ST_LIVE},
-    {"Model Exchange functions", 0},           /* on a co-simulation instance: never allowed */
-    {"fmi3ActivateModelPartition", 0},
-    {"fmi3DoStep", ST_STEP},
+    [F_INSTANTIATE] = {"fmi3InstantiateCoSimulation", 0},
+    [F_FREE] = {"fmi3FreeInstance", ST_LIVE | ST_FATAL},
+    [F_DEBUG] = {"fmi3SetDebugLogging", ST_LIVE},
+    [F_ENTER_INIT] = {"fmi3EnterInitializationMode", ST_INST},
+    [F_EXIT] = {"fmi3ExitInitializationMode", ST_INIT},
+    [F_ENTER_EVENT] = {"fmi3EnterEventMode", ST_STEP}, /* only with hasEventMode and eventModeUsed: engine_run */
+    [F_ENTER_STEP] = {"fmi3EnterStepMode", ST_EVENT},
+    [F_UPDATE_DISCRETE] = {"fmi3UpdateDiscreteStates", ST_EVENT},
+    [F_EVALUATE_DISCRETE] = {"fmi3EvaluateDiscreteStates", ST_EVENT},
+    [F_ENTER_CONF] = {"fmi3EnterConfigurationMode", ST_INST | ST_STEP}, /* only with structural parameters */
+    [F_EXIT_CONF] = {"fmi3ExitConfigurationMode", 0},                   /* configuration mode is never entered */
+    [F_TERMINATE] = {"fmi3Terminate", ST_STEP | ST_EVENT},
+    [F_RESET] = {"fmi3Reset", ST_LIVE},
+    [F_GET] = {"fmi3Get<Type>", GETTABLE},
+    [F_SET] = {"fmi3Set<Type>", SETTABLE},
+    [F_GET_OTHER] = {"fmi3Get<other type>", GETTABLE},
+    [F_SET_OTHER] = {"fmi3Set<other type>", SETTABLE},
+    [F_GET_STATE] = {"fmi3GetFMUState", ST_LIVE},
+    [F_SET_STATE] = {"fmi3SetFMUState", ST_LIVE},
+    [F_FREE_STATE] = {"fmi3FreeFMUState", ST_LIVE},
+    [F_SER_SIZE] = {"fmi3SerializedFMUStateSize", ST_LIVE},
+    [F_SER] = {"fmi3SerializeFMUState", ST_LIVE},
+    [F_DESER] = {"fmi3DeserializeFMUState", ST_LIVE},
+    [F_DIR_DER] = {"fmi3GetDirectionalDerivative", GETTABLE},
+    [F_ADJ_DER] = {"fmi3GetAdjointDerivative", GETTABLE},
+    [F_OUT_DER] = {"fmi3GetOutputDerivatives", ST_STEP | ST_TERM | ST_ERR},
+    [F_DEPENDENCIES] = {"fmi3Get(NumberOf)VariableDependencies", ST_LIVE},
+    [F_CLOCKS] = {"clock, interval and shift functions", ST_LIVE},
+    [F_ME] = {"Model Exchange functions", 0}, /* on a co-simulation instance: never allowed */
+    [F_SE] = {"fmi3ActivateModelPartition", 0},
+    [F_DO_STEP] = {"fmi3DoStep", ST_STEP},
 };
 
-static const char *status_name(int st) {
+const char *fn_name(int f) { return FN[f].name; }
+
+const char *status_name(int st) {
     static const char *const n[] = {"fmi3OK", "fmi3Warning", "fmi3Discard", "fmi3Error", "fmi3Fatal"};
     return st >= 0 && st <= 4 ? n[st] : "invalid";
 }
 
-static void begin(Slot *s) {
+void begin(Slot *s) {
     s->msgs = 0;
     s->worst_msg = -1;
 }
 
 /* Check one call's status against FMI 3.0 and the contract; returns 1 if it was "allowed and
  * succeeded" (OK or Warning).  expect_error: the arguments are invalid by the contract. */
-static int check(Slot *s, Fn f, fmi3Status status, int expect_error, const char *what) {
-    int st = (int)status;
+int check(Slot *s, int f, int st, int expect_error, const char *what) {
     int allowed = (s->state & FN[f].mask) != 0;
     host_calls++;
     if (st >= 0 && st <= 4) host_by_status[st]++;
@@ -356,7 +246,6 @@ static int check(Slot *s, Fn f, fmi3Status status, int expect_error, const char 
     if (!allowed) return 0;
     return st != fmi3Discard; /* fmi3Discard: "the FMU is in the same state as before the call" */
 }
-
 /* ================================================================ serialized-state envelope */
 /* hgs3 (fmus/native/src/fmi3_api.c): magic, FMI state word, time (8 bytes), the slave's bytes, FNV-1a of
  * the instantiation token, CRC-32 of everything before */
@@ -375,18 +264,26 @@ static int env_state(unsigned w) {
     }
 }
 
-/* The envelope of fmi3_api.c's states (fmi_host.h): magic, FMI state word, the time before the payload. */
-static Envelope envelope(void) {
+Rules R;
+
+/* fmi3_api.c's states are sealed in the envelope above; a buffer too small for a state is refused; an
+ * accepted forged state is one the oracle cannot predict (check_unpredictable). */
+static void check_unpredictable(int k);
+
+static void state_rules(void) {
     Envelope e = {0, ENV_HEADER, NULL, "{another FMU's token}", env_state};
-    e.magic = M.state_magic;
-    e.id = M.token;
-    return e;
+    e.magic = M.state_magic == HGS3_MAGIC ? HGS3_MAGIC : 0u;
+    e.id = M.id;
+    memset(&R, 0, sizeof R);
+    R.step = ST_STEP;
+    R.env = e;
+    R.env_words = "the envelope's header and trailer";
+    R.small_refused = R.sealed_written = R.null_buf = R.bad_word_any = R.taint_forged = R.vr_time = 1;
+    R.mutations = 14;
+    R.unpredictable = check_unpredictable;
 }
 
-/* ================================================================ interesting values */
 /* ================================================================ the calls */
-static void h_free_instance(int k);
-
 /* name_mode 0 normal, 1 NULL, 2 empty, 3 long, 4 not UTF-8; token_mode 0 right, 1 wrong, 2 NULL, 3 empty;
  * res_mode 0 right, 1 NULL, 2 a file, 3 not UTF-8; cb_mode 0 logger, 1 none; kind 0 CS, 1 ME, 2 SE;
  * n_required: requiredIntermediateVariables (with no intermediateUpdate callback) */
@@ -410,9 +307,9 @@ static int h_instantiate(int k, int name_mode, int kind, int token_mode, int res
         name[8] = '%';
     }
     s->cbmode = cb_mode;
-    token = token_mode == 0 ? M.token : token_mode == 1 ? "{00000000-0000-0000-0000-000000000000}"
+    token = token_mode == 0 ? M.id : token_mode == 1 ? "{00000000-0000-0000-0000-000000000000}"
           : token_mode == 2 ? NULL : "";
-    res = res_mode == 0 ? M.resource_path : res_mode == 1 ? NULL : res_mode == 2 ? "/dev/null" : "/tmp/\xff\xfe/";
+    res = res_mode == 0 ? M.resource : res_mode == 1 ? NULL : res_mode == 2 ? "/dev/null" : "/tmp/\xff\xfe/";
     if ((kind == 1 && M.has_me) || (kind == 2 && M.has_se)) kind = 0; /* only co-simulation is driven */
     /* FMI 3.0 section 4.3.1: eventModeUsed may only be fmi3True if hasEventMode = true, "otherwise the FMU
      * must raise an error" */
@@ -451,52 +348,7 @@ static int h_instantiate(int k, int name_mode, int kind, int token_mode, int res
     return 1;
 }
 
-static void drop_states_of(int k) {
-    int j;
-    for (j = 0; j < NSTATES; j++)
-        if (g_state[j].used && g_state[j].owner == k) {
-            host_known_free(g_state[j].snap, M.nvars);
-            memset(&g_state[j], 0, sizeof g_state[j]);
-        }
-}
-
-static void h_free_instance(int k) {
-    Slot *s = &g_slot[k];
-    if (!s->live) return;
-    begin(s);
-    A.FreeInstance(s->c);
-    host_calls++;
-    host_trace("fmi3FreeInstance(slot %d) [%s]", k, st_name(s->state));
-    /* FMI 3.0 section 2.3.1: fmi3FreeInstance frees "all the allocated memory and other resources that have
-     * been allocated by the functions of the FMU interface": the FMU states the host did not free as well
-     * (LeakSanitizer reports them otherwise) */
-    drop_states_of(k);
-    host_known_free(s->known, M.nvars);
-    memset(s, 0, sizeof *s);
-}
-
-static int h_debug(int k, int on, int ncat_mode) {
-    Slot *s = &g_slot[k];
-    fmi3String cats[4];
-    size_t n = 0;
-    int expect_error = 0;
-    char what[96];
-    if (!s->live) return 0;
-    switch (ncat_mode % 5) {
-    case 0: n = 0; break;
-    case 1: cats[0] = M.ncat ? M.cats[0] : "logAll", n = 1; break;
-    case 2: cats[0] = "noSuchCategory", cats[1] = M.ncat > 1 ? M.cats[1] : "logAll", n = 2; break;
-    case 3: cats[0] = NULL, n = 1, expect_error = 1; break;
-    default: n = 3, expect_error = 1; break; /* categories NULL with nCategories = 3 */
-    }
-    snprintf(what, sizeof what, "fmi3SetDebugLogging(slot %d, %d, n %lu, mode %d)", k, on, (unsigned long)n,
-             ncat_mode % 5);
-    begin(s);
-    return check(s, F_DEBUG, A.SetDebugLogging(s->c, on ? true : false, n, ncat_mode % 5 == 4 ? NULL : cats),
-                 expect_error, what);
-}
-
-static int h_enter_init(int k, int tol_def, double tol, double start, int stop_def, double stop) {
+int h_setup(int k, int tol_def, double tol, double start, int stop_def, double stop) {
     Slot *s = &g_slot[k];
     int expect_error, ok;
     char what[160];
@@ -518,7 +370,7 @@ static int h_enter_init(int k, int tol_def, double tol, double start, int stop_d
     return ok;
 }
 
-static int h_simple(int k, Fn f) {
+int h_simple(int k, int f) {
     Slot *s = &g_slot[k];
     fmi3Status r;
     char what[96];
@@ -526,7 +378,7 @@ static int h_simple(int k, Fn f) {
     snprintf(what, sizeof what, "%s(slot %d)", FN[f].name, k);
     begin(s);
     switch (f) {
-    case F_EXIT_INIT: r = A.ExitInitializationMode(s->c); break;
+    case F_EXIT: r = A.ExitInitializationMode(s->c); break;
     case F_ENTER_EVENT: r = A.EnterEventMode(s->c); break;
     case F_ENTER_STEP: r = A.EnterStepMode(s->c); break;
     case F_EVALUATE_DISCRETE: r = A.EvaluateDiscreteStates(s->c); break;
@@ -538,7 +390,7 @@ static int h_simple(int k, Fn f) {
     }
     if (!check(s, f, r, 0, what)) return 0;
     switch (f) {
-    case F_EXIT_INIT: s->state = s->event_mode ? ST_EVENT : ST_STEP; break;
+    case F_EXIT: s->state = s->event_mode ? ST_EVENT : ST_STEP; break;
     case F_ENTER_EVENT: s->state = ST_EVENT; break;
     case F_ENTER_STEP: s->state = ST_STEP; break;
     case F_ENTER_CONF: h_free_instance(k); break; /* configuration mode is not driven */
@@ -568,43 +420,65 @@ static int h_update_discrete(int k, int null_arg) {
                  what);
 }
 
+/* the values of a main type as the host records them */
+static void as_known(int type, size_t n, const void *values, Known *out) {
+    size_t i;
+    memset(out, 0, n * sizeof *out);
+    for (i = 0; i < n; i++) {
+        if (type == T_REAL) out[i].r = ((const double *)values)[i];
+        else if (type == T_INTEGER) out[i].i = ((const int32_t *)values)[i];
+        else if (type == T_BOOLEAN) out[i].b = ((const bool *)values)[i];
+        else out[i].s = (char *)((const fmi3String *)values)[i];
+    }
+}
+
+/* every Float64 an FMU of this project gives is finite, and the independent variable reads the time */
+static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, const char *what) {
+    if (v->type == T_REAL && !isfinite(got->r))
+        host_die("%s: %s reads %g; every value an FMU of this project gives is finite", what, v->name, got->r);
+    if (idx == M.time_index && s->time_known && memcmp(&got->r, &s->time, sizeof s->time) != 0)
+        host_die("%s: the independent variable %s reads %.17g but the time is %.17g", what, v->name, got->r,
+                 s->time);
+}
+
 /* the main types: vrs, values (array of the type's C type), nvalues_delta: nValues - nValueReferences */
 static int h_set(int k, int type, size_t n, const fmi3ValueReference *vrs, const void *values, int null_vr,
                  int null_val, int nvalues_delta) {
     Slot *s = &g_slot[k];
-    static const char *const names[VT_MAIN] = {"fmi3SetFloat64", "fmi3SetInt32", "fmi3SetBoolean", "fmi3SetString"};
+    static const char *const names[T_MAIN] = {"fmi3SetFloat64", "fmi3SetInt32", "fmi3SetBoolean", "fmi3SetString"};
     int expect_error = 0, ok, bad_utf8 = 0;
     size_t i, nv = (size_t)((long)n + nvalues_delta);
+    Known vals[MAXN];
     fmi3Status r;
     char what[200];
     if (!s->live) return 0;
     if (n > 0 && (null_vr || null_val)) expect_error = 1;
     if (nvalues_delta != 0) expect_error = 1; /* every variable is a scalar (the table has no dimensions) */
-    for (i = 0; i < n && !null_val && type == VT_STR; i++) {
+    for (i = 0; i < n && !null_val && type == T_STRING; i++) {
         fmi3String x = ((const fmi3String *)values)[i];
         if (x != NULL && !host_is_utf8(x)) bad_utf8 = 1;
     }
     if (bad_utf8 && M.utf8) expect_error = 1;
     for (i = 0; i < n && !null_vr; i++) {
-        const EVar *v = var_of(type, vrs[i], NULL);
+        const EVar *v = host_var_of(type, vrs[i], NULL);
         if (v == NULL || ((s->state & FN[F_SET].mask) && may_set(v, s->state) == 0)) expect_error = 1;
-        if (!null_val && type == VT_F64 && !isfinite(((const double *)values)[i])) expect_error = 1;
-        if (!null_val && type == VT_STR && ((const fmi3String *)values)[i] == NULL) expect_error = 1;
+        if (!null_val && type == T_REAL && !isfinite(((const double *)values)[i])) expect_error = 1;
+        if (!null_val && type == T_STRING && ((const fmi3String *)values)[i] == NULL) expect_error = 1;
     }
     snprintf(what, sizeof what, "%s(slot %d, n %lu, nValues %lu, vr[0] %u, value[0] %g%s%s)", names[type], k,
              (unsigned long)n, (unsigned long)nv, n && !null_vr ? (unsigned)vrs[0] : 0u,
-             n && !null_val && type == VT_F64 ? ((const double *)values)[0]
-             : n && !null_val && type == VT_I32 ? (double)((const int32_t *)values)[0]
-             : n && !null_val && type == VT_BOOL ? (double)((const bool *)values)[0] : 0.0,
+             n && !null_val && type == T_REAL ? ((const double *)values)[0]
+             : n && !null_val && type == T_INTEGER ? (double)((const int32_t *)values)[0]
+             : n && !null_val && type == T_BOOLEAN ? (double)((const bool *)values)[0] : 0.0,
              null_vr ? ", vr NULL" : "", null_val ? ", value NULL" : "");
     begin(s);
     {
         const fmi3ValueReference *v = null_vr ? NULL : vrs;
         const void *x = null_val ? NULL : values;
         switch (type) {
-        case VT_F64: r = A.SetFloat64(s->c, v, n, (const fmi3Float64 *)x, nv); break;
-        case VT_I32: r = A.SetInt32(s->c, v, n, (const fmi3Int32 *)x, nv); break;
-        case VT_BOOL: r = A.SetBoolean(s->c, v, n, (const fmi3Boolean *)x, nv); break;
+        case T_REAL: r = A.SetFloat64(s->c, v, n, (const fmi3Float64 *)x, nv); break;
+        case T_INTEGER: r = A.SetInt32(s->c, v, n, (const fmi3Int32 *)x, nv); break;
+        case T_BOOLEAN: r = A.SetBoolean(s->c, v, n, (const fmi3Boolean *)x, nv); break;
         default: r = A.SetString(s->c, v, n, (const fmi3String *)x, nv); break;
         }
     }
@@ -612,46 +486,20 @@ static int h_set(int k, int type, size_t n, const fmi3ValueReference *vrs, const
     ok = check(s, F_SET, r, expect_error, what);
     if (null_vr || null_val || !s->live) return ok;
     if (r == fmi3Discard) return ok; /* "in the same state as before the call": nothing was set */
-    for (i = 0; i < n; i++) {
-        int idx;
-        const EVar *v = var_of(type, vrs[i], &idx);
-        Known *kn;
-        if (v == NULL || !tracked(v)) continue;
-        kn = &s->known[idx];
-        free(kn->s);
-        memset(kn, 0, sizeof *kn);
-        if (!ok) continue; /* not applied, or partly: unknown */
-        kn->known = 1;
-        if (type == VT_F64) kn->r = ((const double *)values)[i];
-        else if (type == VT_I32) kn->i = ((const int32_t *)values)[i];
-        else if (type == VT_BOOL) kn->b = ((const bool *)values)[i];
-        else {
-            kn->s = strdup(((const fmi3String *)values)[i]);
-            if (kn->s == NULL) host_fail_setup("out of memory");
-        }
-    }
-    for (i = 0; i < n; i++) { /* a vr set twice in one call: either value may count */
-        size_t j;
-        for (j = i + 1; j < n; j++)
-            if (vrs[i] == vrs[j]) {
-                int idx;
-                if (var_of(type, vrs[i], &idx) && tracked(&M.vars[idx])) {
-                    free(s->known[idx].s);
-                    memset(&s->known[idx], 0, sizeof(Known));
-                }
-            }
-    }
+    as_known(type, n, values, vals);
+    host_remember(s, type, n, vrs, vals, ok);
     return ok;
 }
 
 static int h_get(int k, int type, size_t n, const fmi3ValueReference *vrs, int null_vr, int null_val,
                  int nvalues_delta) {
     Slot *s = &g_slot[k];
-    static const char *const names[VT_MAIN] = {"fmi3GetFloat64", "fmi3GetInt32", "fmi3GetBoolean", "fmi3GetString"};
+    static const char *const names[T_MAIN] = {"fmi3GetFloat64", "fmi3GetInt32", "fmi3GetBoolean", "fmi3GetString"};
     double rv[MAXN + 2];
     int32_t iv[MAXN + 2];
     bool bv[MAXN + 2];
     fmi3String sv[MAXN + 2];
+    Known got[MAXN];
     int expect_error = 0, ok;
     size_t i, nv = (size_t)((long)n + nvalues_delta);
     fmi3Status r;
@@ -660,53 +508,23 @@ static int h_get(int k, int type, size_t n, const fmi3ValueReference *vrs, int n
     if (n > 0 && (null_vr || null_val)) expect_error = 1;
     if (nvalues_delta != 0) expect_error = 1;
     for (i = 0; i < n && !null_vr; i++)
-        if (var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
+        if (host_var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
     for (i = 0; i < MAXN + 2; i++) rv[i] = 0, iv[i] = 0, bv[i] = false, sv[i] = NULL;
     snprintf(what, sizeof what, "%s(slot %d, n %lu, nValues %lu, vr[0] %u%s%s)", names[type], k, (unsigned long)n,
              (unsigned long)nv, n && !null_vr ? (unsigned)vrs[0] : 0u, null_vr ? ", vr NULL" : "",
              null_val ? ", value NULL" : "");
     begin(s);
     switch (type) {
-    case VT_F64: r = A.GetFloat64(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : rv, nv); break;
-    case VT_I32: r = A.GetInt32(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : iv, nv); break;
-    case VT_BOOL: r = A.GetBoolean(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : bv, nv); break;
+    case T_REAL: r = A.GetFloat64(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : rv, nv); break;
+    case T_INTEGER: r = A.GetInt32(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : iv, nv); break;
+    case T_BOOLEAN: r = A.GetBoolean(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : bv, nv); break;
     default: r = A.GetString(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : sv, nv); break;
     }
     ok = check(s, F_GET, r, expect_error, what);
     if (!ok || null_vr || null_val) return ok;
-    for (i = 0; i < n; i++) {
-        int idx;
-        const EVar *v = var_of(type, vrs[i], &idx);
-        const Known *kn;
-        if (type == VT_STR) {
-            if (sv[i] == NULL) host_die("%s returned fmi3OK but value[%lu] is NULL", what, (unsigned long)i);
-            (void)strlen(sv[i]);
-        }
-        if (v == NULL) continue;
-        if (type == VT_F64 && !isfinite(rv[i]))
-            host_die("%s: %s reads %g; every value an FMU of this project gives is finite", what, v->name, rv[i]);
-        if (idx == M.time_index && s->time_known && memcmp(&rv[i], &s->time, sizeof s->time) != 0)
-            host_die("%s: the independent variable %s reads %.17g but the time is %.17g",
-                     what, v->name, rv[i], s->time);
-        if (!tracked(v)) continue;
-        kn = &s->known[idx];
-        if (!kn->known) continue;
-        switch (type) {
-        case VT_F64:
-            if (memcmp(&kn->r, &rv[i], sizeof rv[i]) != 0)
-                host_die("%s: %s reads %.17g but %.17g was set last", what, v->name, rv[i], kn->r);
-            break;
-        case VT_I32:
-            if (kn->i != iv[i]) host_die("%s: %s reads %d but %d was set last", what, v->name, (int)iv[i], (int)kn->i);
-            break;
-        case VT_BOOL:
-            if (kn->b != bv[i]) host_die("%s: %s reads %d but %d was set last", what, v->name, (int)bv[i], (int)kn->b);
-            break;
-        default:
-            if (strcmp(kn->s, sv[i]) != 0)
-                host_die("%s: %s reads '%.40s' but '%.40s' was set last", what, v->name, sv[i], kn->s);
-        }
-    }
+    as_known(type, n, type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
+                      : type == T_BOOLEAN ? (const void *)bv : (const void *)sv, got);
+    host_check_read(s, type, n, vrs, got, what, check_read);
     return ok;
 }
 
@@ -724,13 +542,13 @@ static int h_other(int k, int type, int set, size_t n, const fmi3ValueReference 
     size_t i;
     fmi3Status r;
     char what[128];
-    if (!s->live || n > MAXN || type < VT_MAIN || type >= VT_N) return 0;
+    if (!s->live || n > MAXN || type < T_MAIN || type >= VT_N) return 0;
     for (i = 0; i < n; i++) {
         buf[i] = 0;
         sizes[i] = sizeof bytes;
         bins[i] = bytes;
         clocks[i] = false;
-        if (!null_arr && var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
+        if (!null_arr && host_var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
     }
     if (type == VT_CLOCK && n > 0) expect_error = 1; /* clocks are not driven: no variable is one */
     snprintf(what, sizeof what, "fmi3%s%s(slot %d, n %lu, vr[0] %u%s)", set ? "Set" : "Get", TYPE_NAMES[type], k,
@@ -761,314 +579,19 @@ static int h_other(int k, int type, int set, size_t n, const fmi3ValueReference 
     return check(s, set ? F_SET_OTHER : F_GET_OTHER, r, expect_error, what);
 }
 
-static fmi3FMUState foreign_pointer(int which);
-
-static int free_state_slot(void) {
-    int j;
-    for (j = 0; j < NSTATES; j++)
-        if (!g_state[j].used) return j;
-    return -1;
-}
-
-/* mode 0: into a new state (or the state j if it is held: overwrite), 1: FMUState pointer NULL,
- * 2: *FMUState is a foreign pointer */
-static int h_get_state(int k, int j, int mode) {
-    Slot *s = &g_slot[k];
-    HState *h = &g_state[j];
-    fmi3FMUState fresh = NULL, *dst;
-    int expect_error, ok;
-    char what[96];
-    if (!s->live) return 0;
-    if (mode == 2 && !M.foreign) mode = 1;
-    expect_error = !M.can_get_set || mode != 0;
-    if (mode == 2) {
-        fmi3FMUState alien = foreign_pointer(j & 1);
-        snprintf(what, sizeof what, "fmi3GetFMUState(slot %d, *FMUState foreign)", k);
-        begin(s);
-        ok = check(s, F_GET_STATE, A.GetFMUState(s->c, &alien), 1, what);
-        if (alien != foreign_pointer(j & 1)) host_die("%s replaced the foreign pointer", what);
-        return ok;
-    }
-    dst = h->used ? &h->s : &fresh;
-    snprintf(what, sizeof what, "fmi3GetFMUState(slot %d, state %d%s%s)", k, j, h->used ? ", overwrite" : "",
-             mode == 1 ? ", NULL" : "");
-    begin(s);
-    ok = check(s, F_GET_STATE, A.GetFMUState(s->c, mode == 1 ? NULL : dst), expect_error, what);
-    if (mode == 1) return ok;
-    if (!ok) {
-        if (!h->used && fresh != NULL && s->state != ST_FATAL)
-            host_die("%s failed but returned a state (it leaks)", what);
-        if (h->used) { /* what a state holds after a failed overwrite is not defined: forgotten */
-            host_known_free(h->snap, M.nvars);
-            memset(h, 0, sizeof *h);
-        }
-        return 0;
-    }
-    if (*dst == NULL) host_die("%s returned fmi3OK but no state", what);
-    if (!h->used) {
-        h->used = 1;
-        h->s = fresh;
-    }
-    h->owner = k; /* an overwritten state now belongs to the instance that overwrote it */
-    host_known_free(h->snap, M.nvars);
-    h->snap = host_known_copy(s->known, M.nvars);
-    h->taken = s->state;
-    h->tainted = 0;
-    h->time_known = s->time_known;
-    h->time = s->time;
-    return 1;
-}
-
-static fmi3FMUState foreign_pointer(int which) {
-    static uint64_t zeros[64];
-    int k;
-    if (which == 1) return (fmi3FMUState)zeros;
-    for (k = 0; k < NSLOTS; k++)
-        if (g_slot[k].live) return (fmi3FMUState)g_slot[k].c; /* an instance is not a state */
-    return (fmi3FMUState)zeros;
-}
 
 /* An instance that accepted a state the oracle cannot predict (corrupted, or forged and resealed): it
  * must still be consistent, every Float64 finite, then it is let go. */
 static void check_unpredictable(int k) {
     int i;
-    for (i = 0; i < M.n_by_type[VT_F64] && g_slot[k].live && (g_slot[k].state & FN[F_GET].mask); i++) {
-        const EVar *v = &M.vars[M.by_type[VT_F64][i]];
-        h_get(k, VT_F64, 1, &v->vr, 0, 0, 0);
+    for (i = 0; i < M.n_by_type[T_REAL] && g_slot[k].live && (g_slot[k].state & FN[F_GET].mask); i++) {
+        const EVar *v = &M.vars[M.by_type[T_REAL][i]];
+        h_get(k, T_REAL, 1, &v->vr, 0, 0, 0);
     }
     h_free_instance(k);
 }
 
-/* mode 0: state j, 1: NULL, 2: a foreign pointer */
-static int h_set_state(int k, int j, int mode) {
-    Slot *s = &g_slot[k];
-    HState *h = &g_state[j];
-    int ok;
-    char what[96];
-    if (!s->live) return 0;
-    if (mode == 2 && !M.foreign) mode = 1;
-    if (mode == 0 && !h->used) return 0;
-    snprintf(what, sizeof what, "fmi3SetFMUState(slot %d, state %d, mode %d)", k, j, mode);
-    begin(s);
-    ok = check(s, F_SET_STATE, A.SetFMUState(s->c, mode == 0 ? h->s : mode == 1 ? NULL : foreign_pointer(j & 1)),
-               mode != 0 || !M.can_get_set, what);
-    if (!ok) return 0;
-    s->state = h->taken;
-    host_known_free(s->known, M.nvars);
-    s->known = host_known_copy(h->snap, M.nvars);
-    s->time_known = h->time_known;
-    s->time = h->time;
-    s->t_next = NAN;
-    if (h->tainted) check_unpredictable(k);
-    return 1;
-}
-
-/* mode 0: state j, 1: pointer NULL, 2: *pointer NULL (ignored, FMI 3.0), 3: a foreign pointer */
-static int h_free_state(int k, int j, int mode) {
-    Slot *s = &g_slot[k];
-    HState *h = &g_state[j];
-    fmi3FMUState tmp = NULL;
-    fmi3Status r;
-    char what[96];
-    if (!s->live) return 0;
-    if (mode == 3 && !M.foreign) mode = 1;
-    if (mode == 0 && !h->used) return 0;
-    if (mode == 3) tmp = foreign_pointer(j & 1);
-    snprintf(what, sizeof what, "fmi3FreeFMUState(slot %d, state %d, mode %d)", k, j, mode);
-    begin(s);
-    r = A.FreeFMUState(s->c, mode == 0 ? &h->s : mode == 1 ? NULL : &tmp);
-    check(s, F_FREE_STATE, r, (mode == 1 || mode == 3 || !M.can_get_set), what);
-    if (mode == 0) {
-        if (r <= fmi3Warning && h->s != NULL)
-            host_die("%s returned %s but did not set the pointer to NULL", what, status_name(r));
-        if (h->s == NULL || r <= fmi3Warning || s->state == ST_FATAL) {
-            host_known_free(h->snap, M.nvars);
-            memset(h, 0, sizeof *h);
-        }
-    }
-    return r <= fmi3Warning;
-}
-
-/* mode 0: state j, 1: size pointer NULL, 2: state NULL, 3: a foreign state pointer */
-static int h_ser_size(int k, int j, int mode, size_t *out) {
-    Slot *s = &g_slot[k];
-    HState *h = &g_state[j];
-    size_t size = 0;
-    int ok;
-    char what[96];
-    fmi3FMUState st;
-    if (!s->live) return 0;
-    if (mode == 3 && !M.foreign) mode = 2;
-    if (mode != 2 && mode != 3 && !h->used) return 0;
-    st = mode == 2 ? NULL : mode == 3 ? foreign_pointer(j & 1) : h->s;
-    snprintf(what, sizeof what, "fmi3SerializedFMUStateSize(slot %d, state %d, mode %d)", k, j, mode);
-    begin(s);
-    ok = check(s, F_SER_SIZE, A.SerializedFMUStateSize(s->c, st, mode == 1 ? NULL : &size),
-               mode != 0 || !M.can_serialize, what);
-    if (ok && M.state_magic && size < ENV_HEADER + ENV_TRAILER)
-        host_die("%s gave %lu bytes, less than the envelope's header and trailer", what, (unsigned long)size);
-    if (ok && size > ((size_t)1 << 28)) host_die("%s gave an implausible %lu bytes", what, (unsigned long)size);
-    if (out) *out = size;
-    return ok;
-}
-
-/* delta: buffer size = reported size + delta (negative: too small); TINY + n: a buffer of n bytes;
- * BAD_STATE + m: state NULL (m = 0) or foreign (m = 1); NULL_BUF: serializedState NULL */
-#define TINY 100000
-#define BAD_STATE 200000
-#define NULL_BUF 300000
-static int h_serialize(int k, int j, int b, int delta) {
-    Slot *s = &g_slot[k];
-    HState *h = &g_state[j];
-    Blob *bl = &g_blob[b];
-    size_t size = 0, n;
-    uint8_t *buf;
-    int ok;
-    char what[112];
-    if (!s->live) return 0;
-    if (delta >= BAD_STATE && delta < NULL_BUF) {
-        uint8_t tmp[64];
-        fmi3FMUState st = delta == BAD_STATE || !M.foreign ? NULL : foreign_pointer(j & 1);
-        snprintf(what, sizeof what, "fmi3SerializeFMUState(slot %d, %s state)", k, st ? "a foreign" : "a NULL");
-        begin(s);
-        return check(s, F_SER, A.SerializeFMUState(s->c, st, tmp, sizeof tmp), 1, what);
-    }
-    if (!h->used) return 0;
-    if (!h_ser_size(k, j, 0, &size)) return 0;
-    if (!s->live) return 0;
-    if (delta == NULL_BUF) {
-        snprintf(what, sizeof what, "fmi3SerializeFMUState(slot %d, state %d, serializedState NULL)", k, j);
-        begin(s);
-        return check(s, F_SER, A.SerializeFMUState(s->c, h->s, NULL, size), size > 0, what);
-    }
-    if (delta >= TINY) delta = (int)(delta - TINY) - (int)size;
-    if (delta < 0 && (size_t)(-delta) > size) delta = -(int)size;
-    n = size + (size_t)(long)delta;
-    buf = (uint8_t *)malloc(n ? n : 1);
-    if (buf == NULL) host_fail_setup("out of memory");
-    memset(buf, 0xA5, n ? n : 1);
-    snprintf(what, sizeof what, "fmi3SerializeFMUState(slot %d, state %d, %lu bytes of %lu)", k, j, (unsigned long)n,
-             (unsigned long)size);
-    begin(s);
-    /* a buffer smaller than the size given must be refused (the FMU cannot write its state into it); an
-     * FMU whose states have no length field takes only the exact size */
-    ok = check(s, F_SER, A.SerializeFMUState(s->c, h->s, buf, n), delta < 0 || (M.state_magic && delta != 0), what);
-    if (!ok || delta != 0) { /* keep only exact blobs: they are what hosts store */
-        free(buf);
-        return ok;
-    }
-    if (M.state_magic) {
-        const Envelope env = envelope();
-        if (!host_sealed(&env, buf, n)) host_die("%s wrote a blob whose envelope is not valid", what);
-    }
-    free(bl->d);
-    host_known_free(bl->snap, M.nvars);
-    bl->used = 1;
-    bl->d = buf;
-    bl->n = n;
-    bl->taken = h->taken;
-    bl->time_known = h->time_known && !h->tainted;
-    bl->time = h->time;
-    bl->snap = h->tainted ? host_known_new(M.nvars) : host_known_copy(h->snap, M.nvars);
-    return 1;
-}
-
-/* The mutations of a serialized state (as fmi2_engine.c): m 0 intact, 1 truncated to arg, 2 one byte
- * changed (arg: index, x: xor), 3 the fuzz bytes instead, 4 forged (body changed, envelope resealed),
- * 5 forged FMI state word, 6 another FMU's (resealed with another token), 7 empty, 8 NULL pointer,
- * 9 header and trailer only (resealed), 10 longer (trailing bytes), 11 into a held state, 12 into a
- * foreign *FMUState, 13 forged time (resealed: NaN, inf or huge) */
-static int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *raw, size_t nraw) {
-    Slot *s = &g_slot[k];
-    Blob *bl = &g_blob[b];
-    uint8_t *buf;
-    size_t n;
-    int into = -1, corrupt, forged, taken, j, ok, null_ptr, bad_word;
-    fmi3FMUState fresh = NULL, *dst = &fresh;
-    const Envelope env = envelope();
-    Mutant mu;
-    char what[128];
-    if (!s->live) return 0;
-    if (m != 3 && m != 7 && m != 8 && m != 6 && !bl->used) m = 3;
-    host_mutate(&env, m, bl->used ? bl->d : NULL, bl->n, bl->taken, arg, x, raw, nraw, &mu);
-    buf = mu.d, n = mu.n, corrupt = mu.corrupt, forged = mu.forged, taken = mu.taken, null_ptr = mu.null_ptr;
-    bad_word = mu.bad_word;
-    if (bl->used && m != 3 && m != 7 && m != 8) {
-        switch (m) {
-        case 11:
-            for (j = 0; j < NSTATES; j++)
-                if (g_state[(j + (int)arg) % NSTATES].used) { /* any held state, also another instance's */
-                    into = (j + (int)arg) % NSTATES;
-                    break;
-                }
-            if (into >= 0) dst = &g_state[into].s;
-            break;
-        case 12: /* into a foreign *FMUState: refused, and the pointer left alone */
-            if (M.foreign) {
-                fmi3FMUState alien = foreign_pointer((int)arg & 1);
-                snprintf(what, sizeof what, "fmi3DeserializeFMUState(slot %d, into a foreign pointer)", k);
-                begin(s);
-                ok = check(s, F_DESER, A.DeserializeFMUState(s->c, buf, n, &alien), 1, what);
-                if (alien != foreign_pointer((int)arg & 1)) host_die("%s replaced the foreign pointer", what);
-                free(buf);
-                return ok;
-            }
-            break;
-        case 13:
-            if (M.state_magic && n >= ENV_HEADER + ENV_TRAILER) {
-                static const double odd[4] = {NAN, INFINITY, -INFINITY, 1e300};
-                memcpy(buf + 8, &odd[arg % 4], 8);
-                host_seal(buf, n, M.token);
-                forged = 1;
-            }
-            break;
-        default: break;
-        }
-    }
-    if (into < 0 && free_state_slot() < 0) {
-        free(buf);
-        return 0;
-    }
-    snprintf(what, sizeof what, "fmi3DeserializeFMUState(slot %d, %lu bytes, mutation %d%s)", k, (unsigned long)n, m,
-             into >= 0 ? ", into a held state" : "");
-    begin(s);
-    ok = check(s, F_DESER, A.DeserializeFMUState(s->c, null_ptr ? NULL : buf, n, dst),
-               !M.can_serialize || null_ptr || (corrupt && M.state_magic) || (bad_word && M.state_magic), what);
-    free(buf);
-    if (!ok) {
-        if (into < 0 && fresh != NULL && s->state != ST_FATAL)
-            host_die("%s failed but returned a state (it leaks)", what);
-        if (into >= 0) {
-            host_known_free(g_state[into].snap, M.nvars);
-            memset(&g_state[into], 0, sizeof g_state[into]);
-        }
-        return 0;
-    }
-    if (*dst == NULL) host_die("%s returned fmi3OK but no state", what);
-    if (into < 0) {
-        into = free_state_slot();
-        g_state[into].used = 1;
-        g_state[into].s = fresh;
-    }
-    g_state[into].owner = k;
-    host_known_free(g_state[into].snap, M.nvars);
-    if (corrupt || forged) {
-        g_state[into].snap = host_known_new(M.nvars);
-        g_state[into].taken = taken ? taken : ST_ERR;
-        g_state[into].tainted = 1;
-        g_state[into].time_known = 0;
-    } else {
-        g_state[into].snap = host_known_copy(bl->snap, M.nvars);
-        g_state[into].taken = bl->taken;
-        g_state[into].tainted = 0;
-        g_state[into].time_known = bl->time_known;
-        g_state[into].time = bl->time;
-    }
-    return 1;
-}
-
-/* null_mode: 0 none, 1-4 that out-argument NULL */
-static int h_do_step(int k, double t, double h, int no_prior, int null_mode) {
+int h_do_step(int k, double t, double h, int no_prior, int null_mode) {
     Slot *s = &g_slot[k];
     int expect_error, ok;
     unsigned char flag[3] = {2, 2, 2}; /* 2 is no boolean: the FMU must write each */
@@ -1106,7 +629,7 @@ static int h_do_step(int k, double t, double h, int no_prior, int null_mode) {
 /* which: 0 directional, 1 adjoint, 2 output derivatives */
 static int h_derivatives(int k, int which, size_t n, const fmi3ValueReference *vrs, int32_t order, double value,
                          int null_arr, int count_delta) {
-    static const Fn fns[3] = {F_DIR_DER, F_ADJ_DER, F_OUT_DER};
+    static const int fns[3] = {F_DIR_DER, F_ADJ_DER, F_OUT_DER};
     Slot *s = &g_slot[k];
     fmi3ValueReference unknowns[MAXN], knowns[MAXN];
     double seed[MAXN + 2], out[MAXN + 2];
@@ -1118,7 +641,7 @@ static int h_derivatives(int k, int which, size_t n, const fmi3ValueReference *v
     if (!s->live || n > MAXN || m > MAXN + 2) return 0;
     if ((which == 0 && !M.provides_dd) || which == 1 || (which == 2 && M.max_out_der < 1)) expect_error = 1;
     for (i = 0; i < n; i++) { /* the first half are unknowns, the rest knowns */
-        if (var_of(VT_F64, vrs[i], NULL) == NULL) expect_error = 1;
+        if (host_var_of(T_REAL, vrs[i], NULL) == NULL) expect_error = 1;
         if (i < (n + 1) / 2 || which == 2) unknowns[nu++] = vrs[i];
         else knowns[nk++] = vrs[i];
         ord[i] = order;
@@ -1153,7 +676,7 @@ static void h_unsupported(int k, int which) {
     fmi3IntervalQualifier q[2];
     bool b1 = false, b2 = false;
     fmi3Status r;
-    Fn f = F_ME;
+    int f = F_ME;
     char what[96];
     if (!s->live) return;
     begin(s);
@@ -1188,7 +711,7 @@ static void h_unsupported(int k, int which) {
 }
 
 /* Calls on a NULL or foreign instance: fmi3Error (or nothing for fmi3FreeInstance), no crash. */
-static void h_bad_instance(int which, int fn) {
+void h_bad(int which, int fn) {
     static uint64_t zeros[64];
     fmi3Instance c;
     fmi3ValueReference vr = 0;
@@ -1219,57 +742,59 @@ static void h_bad_instance(int which, int fn) {
     if (st != NULL) host_die("fmi3GetFMUState on a NULL or foreign instance returned a state");
 }
 
-static void h_version(void) {
+void h_version(void) {
     const char *v = A.GetVersion();
     host_calls++;
     if (v == NULL || strncmp(v, "3.", 2) != 0) host_die("fmi3GetVersion returned '%s', not 3.x", v ? v : "NULL");
 }
 
 /* ================================================================ end of a sequence */
-static void end_sequence(void) {
-    int j, k;
-    for (j = 0; j < NSTATES; j++)
-        if (g_state[j].used && g_slot[g_state[j].owner].live && (j & 1))
-            h_free_state(g_state[j].owner, j, 0); /* the others: left to fmi3FreeInstance */
-    for (k = 0; k < NSLOTS; k++) h_free_instance(k);
-    for (j = 0; j < NSTATES; j++) {
-        host_known_free(g_state[j].snap, M.nvars);
-        memset(&g_state[j], 0, sizeof g_state[j]);
-    }
-    for (j = 0; j < NBLOBS; j++) {
-        free(g_blob[j].d);
-        host_known_free(g_blob[j].snap, M.nvars);
-        memset(&g_blob[j], 0, sizeof g_blob[j]);
-    }
-}
+void end_sequence(void) { host_drop_states(1); /* the even states are left to fmi3FreeInstance */ }
 
 /* ================================================================ the fuzz decoder */
-static fmi3ValueReference pick_vr(Reader *r, int type) {
-    unsigned b = host_u8(r);
-    uint8_t x[4] = {0};
-    if (b < 200 && M.n_by_type[type] > 0) return M.vars[M.by_type[type][b % M.n_by_type[type]]].vr;
-    if (b < 224 && M.nvars > 0) return M.vars[b % M.nvars].vr; /* maybe another type's */
-    if (b == 224 && M.time_index >= 0) return M.vars[M.time_index].vr; /* the independent variable */
-    if (b < 240) return (fmi3ValueReference)(b - 225 + 1000);
-    host_raw(r, x, 4);
-    return (fmi3ValueReference)x[0] << 24 | (fmi3ValueReference)x[1] << 16 | (fmi3ValueReference)x[2] << 8 | x[3];
+/* fuzz/seeds.py (OPS3) mirrors this list and the argument bytes of each op */
+enum { OP_GET = OP_OWN, OP_SET, OP_SET2, OP_OTHER, OP_DERIV, OP_MODE, OP_UNSUPPORTED };
+const int engine_ops[] = {
+    OP_INSTANTIATE, OP_FREE, OP_DEBUG, OP_SETUP, OP_EXIT, OP_TERMINATE, OP_RESET, OP_GET, OP_SET, OP_SET2,
+    OP_OTHER, OP_GET_STATE, OP_SET_STATE, OP_FREE_STATE, OP_SER_SIZE, OP_SERIALIZE, OP_DESERIALIZE, OP_STEP,
+    OP_STEP2, OP_DERIV, OP_MODE, OP_UNSUPPORTED, OP_BAD, OP_VERSION, OP_BRING_UP};
+const int engine_nops = sizeof engine_ops / sizeof engine_ops[0];
+
+static void op_set(Reader *r, unsigned op, int k) {
+    int type, delta = 0;
+    size_t n, i;
+    fmi3ValueReference vrs[MAXN];
+    double rv[MAXN];
+    int32_t iv[MAXN];
+    bool bv[MAXN];
+    fmi3String sv[MAXN];
+    const void *values;
+    unsigned a = host_u8(r);
+    type = (int)(a & 3);
+    n = op == OP_SET2 ? 1 : 1 + (a >> 2) % MAXN;
+    for (i = 0; i < n; i++) {
+        const EVar *v;
+        vrs[i] = pick_vr(r, type);
+        v = host_var_of(type, vrs[i], NULL);
+        if (type == T_REAL) rv[i] = host_read_real(r, v);
+        else if (type == T_INTEGER) iv[i] = host_read_int(r, v);
+        else if (type == T_BOOLEAN) bv[i] = (host_u8(r) & 1) != 0;
+        else sv[i] = host_string_value(host_u8(r), v);
+    }
+    values = type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
+           : type == T_BOOLEAN ? (const void *)bv : (const void *)sv;
+    if (op == OP_SET && (a & 0xF0) == 0xD0) delta = -1;
+    h_set(k, type, n, vrs, values, (a & 0xF0) == 0xF0, (a & 0xF0) == 0xE0, delta);
 }
 
-/* fuzz/seeds.py (OPS3) mirrors this list and the argument bytes of each op */
-enum {
-    OP_INSTANTIATE, OP_FREE, OP_DEBUG, OP_ENTER_INIT, OP_EXIT_INIT, OP_TERMINATE, OP_RESET, OP_GET, OP_SET, OP_SET2,
-    OP_OTHER, OP_GET_STATE, OP_SET_STATE, OP_FREE_STATE, OP_SER_SIZE, OP_SERIALIZE, OP_DESERIALIZE, OP_STEP,
-    OP_STEP2, OP_DERIV, OP_MODE, OP_UNSUPPORTED, OP_BAD, OP_VERSION, OP_BRING_UP, OP_N
-};
-
-static void run_op(Reader *r) {
-    unsigned op = host_u8(r) % OP_N, a, b;
-    int k = (int)(host_u8(r) % NSLOTS);
+int engine_op(Reader *r, unsigned op, int k) {
     Slot *s = &g_slot[k];
-    if (!s->live && op != OP_INSTANTIATE && op != OP_BAD && op != OP_VERSION && op != OP_BRING_UP) op = OP_INSTANTIATE;
+    unsigned a, b, c, d;
+    size_t n, i;
+    int delta;
+    fmi3ValueReference vrs[MAXN];
     switch (op) {
     case OP_INSTANTIATE: {
-        unsigned c, d;
         int name_mode, token_mode, res_mode, cb_mode;
         a = host_u8(r);
         b = host_u8(r);
@@ -1281,139 +806,37 @@ static void run_op(Reader *r) {
         cb_mode = (b >> 4) == 15;
         h_instantiate(k, name_mode, (c & 0xF0) == 0xF0 ? 1 + (int)((c >> 3) & 1) : 0, token_mode, res_mode, cb_mode,
                       (int)((c >> 2) & 1), (int)(d & 1), (d & 0xF0) == 0xF0 ? 2 : 0, (int)(c & 1), (int)((c >> 1) & 1));
-        break;
+        return 1;
     }
-    case OP_FREE: h_free_instance(k); break;
-    case OP_DEBUG:
+    case OP_GET:
         a = host_u8(r);
-        b = host_u8(r);
-        h_debug(k, (int)(a & 1), (int)b);
-        break;
-    case OP_ENTER_INIT: {
-        unsigned f = host_u8(r);
-        double start = (f & 4) ? host_read_real(r, NULL) : 0.0;
-        double stop = (f & 2) ? host_read_real(r, NULL) : 1.0;
-        double tol = (f & 1) ? host_read_real(r, NULL) : 1e-6;
-        if ((f & 0x18) == 0x18) stop = start + 0.05; /* a near stop time: exercises the stopTime rule */
-        h_enter_init(k, (int)(f & 1), tol, start, (int)((f >> 1) & 1) || (f & 0x18) == 0x18, stop);
-        break;
-    }
-    case OP_EXIT_INIT: h_simple(k, F_EXIT_INIT); break;
-    case OP_TERMINATE: h_simple(k, F_TERMINATE); break;
-    case OP_RESET: h_simple(k, F_RESET); break;
-    case OP_GET: {
-        int type, delta;
-        size_t n, i;
-        fmi3ValueReference vrs[MAXN];
-        a = host_u8(r);
-        type = (int)(a & 3);
         n = (a >> 2) % (MAXN + 1);
-        for (i = 0; i < n; i++) vrs[i] = pick_vr(r, type);
+        for (i = 0; i < n; i++) vrs[i] = pick_vr(r, (int)(a & 3));
         delta = (a & 0xC0) == 0x80 ? ((a & 0x20) ? 1 : -1) : 0;
         if (n == 0) delta = 0; /* nValues with no value reference: not judged */
-        h_get(k, type, n, vrs, (a & 0xC0) == 0xC0 && (a & 0x20), (a & 0xC0) == 0xC0 && !(a & 0x20), delta);
-        break;
-    }
-    case OP_SET:
-    case OP_SET2: {
-        int type, delta = 0;
-        size_t n, i;
-        fmi3ValueReference vrs[MAXN];
-        double rv[MAXN];
-        int32_t iv[MAXN];
-        bool bv[MAXN];
-        fmi3String sv[MAXN];
-        const void *values;
-        a = host_u8(r);
-        type = (int)(a & 3);
-        n = op == OP_SET2 ? 1 : 1 + (a >> 2) % MAXN;
-        for (i = 0; i < n; i++) {
-            const EVar *v;
-            vrs[i] = pick_vr(r, type);
-            v = var_of(type, vrs[i], NULL);
-            if (type == VT_F64) rv[i] = host_read_real(r, v);
-            else if (type == VT_I32) iv[i] = host_read_int(r, v);
-            else if (type == VT_BOOL) bv[i] = (host_u8(r) & 1) != 0;
-            else sv[i] = host_string_value(host_u8(r), v);
-        }
-        values = type == VT_F64 ? (const void *)rv : type == VT_I32 ? (const void *)iv
-               : type == VT_BOOL ? (const void *)bv : (const void *)sv;
-        if (op == OP_SET && (a & 0xF0) == 0xD0) delta = -1;
-        h_set(k, type, n, vrs, values, (a & 0xF0) == 0xF0, (a & 0xF0) == 0xE0, delta);
-        break;
-    }
+        h_get(k, (int)(a & 3), n, vrs, (a & 0xC0) == 0xC0 && (a & 0x20), (a & 0xC0) == 0xC0 && !(a & 0x20), delta);
+        return 1;
+    case OP_SET: case OP_SET2: op_set(r, op, k); return 1;
     case OP_OTHER: {
-        size_t n, i;
-        fmi3ValueReference vrs[MAXN];
         int type;
         a = host_u8(r);
         b = host_u8(r);
-        type = VT_MAIN + (int)(a % (VT_N - VT_MAIN));
+        type = T_MAIN + (int)(a % (VT_N - T_MAIN));
         n = b % 4;
         for (i = 0; i < n; i++) vrs[i] = pick_vr(r, type);
         h_other(k, type, (int)((a >> 4) & 1), n, vrs, (b & 0xC0) == 0xC0);
-        break;
+        return 1;
     }
-    case OP_GET_STATE:
-        a = host_u8(r);
-        h_get_state(k, (int)(a % NSTATES), (a & 0xF0) == 0xF0 ? 1 + (int)((a >> 2) & 1) : 0);
-        break;
-    case OP_SET_STATE:
-        a = host_u8(r);
-        h_set_state(k, (int)(a % NSTATES), (a >> 6) == 3 ? 1 + (int)((a >> 5) & 1) : 0);
-        break;
-    case OP_FREE_STATE:
-        a = host_u8(r);
-        h_free_state(k, (int)(a % NSTATES), (a >> 6) == 3 ? 1 + (int)((a >> 4) % 3) : 0);
-        break;
-    case OP_SER_SIZE:
-        a = host_u8(r);
-        h_ser_size(k, (int)(a % NSTATES), (a & 0xF0) == 0xF0 ? 1 + (int)((a >> 2) & 3) % 3 : 0, NULL);
-        break;
-    case OP_SERIALIZE: {
-        int delta;
-        a = host_u8(r);
-        b = host_u8(r);
-        delta = b < 200 ? 0 : b < 215 ? -(int)(b - 199) : b < 225 ? TINY + (int)(b - 215)
-              : b < 240 ? (int)(b - 224) : b < 250 ? BAD_STATE + (int)(b & 1) : b < 253 ? NULL_BUF : 1 << 20;
-        h_serialize(k, (int)(a % NSTATES), (int)((a >> 2) % NBLOBS), delta);
-        break;
-    }
-    case OP_DESERIALIZE: {
-        unsigned m, arg, x;
-        uint8_t bytes[512];
-        size_t nraw = 0;
-        a = host_u8(r);
-        m = host_u8(r) % 14;
-        arg = host_u8(r);
-        arg |= host_u8(r) << 8;
-        x = host_u8(r);
-        if (m == 3) {
-            nraw = host_u8(r) * 2u;
-            host_raw(r, bytes, nraw);
-        }
-        h_deserialize(k, (int)(a % NBLOBS), (int)m, arg, x, bytes, nraw);
-        break;
-    }
-    case OP_STEP: {
-        double t = host_pick_time(r, s->t_next), h = host_pick_step(r);
-        a = host_u8(r);
-        h_do_step(k, t, h, (int)(a & 1), (a & 0xF0) == 0xF0 ? 1 + (int)((a >> 1) & 3) : 0);
-        break;
-    }
-    case OP_STEP2: h_do_step(k, isnan(s->t_next) ? 0.0 : s->t_next, 1e-3, 0, 0); break;
     case OP_DERIV: {
-        size_t n, i;
-        fmi3ValueReference vrs[MAXN];
         double value;
         a = host_u8(r);
         b = host_u8(r);
         n = (a >> 2) % 5;
-        for (i = 0; i < n; i++) vrs[i] = pick_vr(r, VT_F64);
+        for (i = 0; i < n; i++) vrs[i] = pick_vr(r, T_REAL);
         value = host_read_real(r, NULL);
         h_derivatives(k, (int)(a % 3), n, vrs, (int32_t)(b % 4) - 1, value, (a & 0xC0) == 0xC0,
                       (b & 0xF0) == 0xF0 ? 1 : 0);
-        break;
+        return 1;
     }
     case OP_MODE: /* event mode, step mode, discrete states, configuration mode */
         a = host_u8(r);
@@ -1425,24 +848,18 @@ static void run_op(Reader *r) {
         case 4: h_simple(k, F_ENTER_CONF); break;
         default: h_simple(k, F_EXIT_CONF); break;
         }
-        break;
-    case OP_UNSUPPORTED: h_unsupported(k, (int)host_u8(r)); break;
-    case OP_BAD:
-        a = host_u8(r);
-        h_bad_instance((int)(a % 3), (int)(a >> 2));
-        break;
-    case OP_VERSION: h_version(); break;
+        return 1;
+    case OP_UNSUPPORTED: h_unsupported(k, (int)host_u8(r)); return 1;
     case OP_BRING_UP: /* instantiate and initialize in one op: the common prefix, cheap to reach */
         a = host_u8(r);
         if (!s->live) h_instantiate(k, 0, 0, 0, 0, 0, (int)((a >> 1) & 1), 0, 0, 0, (int)(a & 1));
-        if (s->live && s->state == ST_INST && h_enter_init(k, 0, 0.0, 0.0, 0, 0.0)) h_simple(k, F_EXIT_INIT);
-        break;
+        if (s->live && s->state == ST_INST && h_setup(k, 0, 0.0, 0.0, 0, 0.0)) h_simple(k, F_EXIT);
+        return 1;
+    default: return 0;
     }
 }
 
 void engine_run(const uint8_t *data, size_t size, int max_ops) {
-    Reader r;
-    int ops = 0;
     static int masks_set;
     if (!masks_set) { /* the modes this FMU has */
         if (!M.has_event_mode) FN[F_ENTER_EVENT].mask = FN[F_ENTER_STEP].mask = FN[F_UPDATE_DISCRETE].mask =
@@ -1454,21 +871,16 @@ void engine_run(const uint8_t *data, size_t size, int max_ops) {
         FN[F_DEPENDENCIES].mask = 0; /* providesPerElementDependencies: likewise */
         masks_set = 1;
     }
-    r.p = data;
-    r.n = size;
-    r.i = 0;
-    host_trace_reset();
-    while (r.i < r.n && ops++ < max_ops) run_op(&r);
-    end_sequence();
+    host_run(data, size, max_ops);
 }
 
 /* ================================================================ the battery */
 static int bring_up(int k, int to) {
     if (!h_instantiate(k, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1)) host_die("battery: fmi3InstantiateCoSimulation failed");
     if (to == ST_INST) return 1;
-    if (!h_enter_init(k, 0, 0.0, 0.0, 0, 0.0)) return 0;
+    if (!h_setup(k, 0, 0.0, 0.0, 0, 0.0)) return 0;
     if (to == ST_INIT) return 1;
-    if (!h_simple(k, F_EXIT_INIT)) return 0;
+    if (!h_simple(k, F_EXIT)) return 0;
     if (to == ST_STEP) return 1;
     if (to == ST_TERM) {
         if (!h_do_step(k, 0.0, 1e-3, 0, 0)) return 0;
@@ -1477,7 +889,7 @@ static int bring_up(int k, int to) {
     if (to == ST_ERR) {
         fmi3ValueReference vr = 0xFFFFFFF0u;
         double x = 0;
-        h_set(k, VT_F64, 1, &vr, &x, 0, 0, 0);
+        h_set(k, T_REAL, 1, &vr, &x, 0, 0, 0);
         return g_slot[k].state == ST_ERR;
     }
     return 1;
@@ -1496,20 +908,20 @@ static void battery_calls_in_states(void) {
             int32_t iv[1] = {1};
             bool bv[1] = {true};
             fmi3String sv[1] = {"s"};
-            int t = f % VT_MAIN;
+            int t = f % T_MAIN;
             if (!bring_up(0, BATTERY_STATES[si])) continue;
             vr[0] = M.n_by_type[t] ? M.vars[M.by_type[t][0]].vr : 0;
             vr[1] = M.n_by_type[t] > 1 ? M.vars[M.by_type[t][1]].vr : vr[0];
             switch (f) {
-            case 0: h_enter_init(0, 1, 1e-6, 0.0, 1, 1.0); break;
-            case 1: h_simple(0, F_EXIT_INIT); break;
+            case 0: h_setup(0, 1, 1e-6, 0.0, 1, 1.0); break;
+            case 1: h_simple(0, F_EXIT); break;
             case 2: h_simple(0, F_TERMINATE); break;
             case 3: h_simple(0, F_RESET); break;
             case 4: case 5: case 6: case 7: h_get(0, f - 4, 2, vr, 0, 0, 0); break;
-            case 8: h_set(0, VT_F64, 2, vr, x, 0, 0, 0); break;
-            case 9: h_set(0, VT_I32, 1, vr, iv, 0, 0, 0); break;
-            case 10: h_set(0, VT_BOOL, 1, vr, bv, 0, 0, 0); break;
-            case 11: h_set(0, VT_STR, 1, vr, sv, 0, 0, 0); break;
+            case 8: h_set(0, T_REAL, 2, vr, x, 0, 0, 0); break;
+            case 9: h_set(0, T_INTEGER, 1, vr, iv, 0, 0, 0); break;
+            case 10: h_set(0, T_BOOLEAN, 1, vr, bv, 0, 0, 0); break;
+            case 11: h_set(0, T_STRING, 1, vr, sv, 0, 0, 0); break;
             case 12: h_get_state(0, 0, 0); h_set_state(0, 0, 0); h_free_state(0, 0, 0); break;
             case 13: h_get_state(0, 0, 0); h_serialize(0, 0, 0, 0); h_deserialize(0, 0, 0, 0, 0, NULL, 0); break;
             case 14: h_do_step(0, 0.0, 1e-3, 0, 0); break;
@@ -1524,8 +936,8 @@ static void battery_calls_in_states(void) {
             case 23: h_derivatives(0, 1, 2, vr, 1, 1.0, 0, 0); break;
             case 24: h_derivatives(0, 2, 1, vr, 1, 0.0, 0, 0); break;
             case 25: h_debug(0, 1, 1); h_debug(0, 0, 2); break;
-            case 26: h_get(0, VT_F64, 1, vr, 1, 0, 0); h_set(0, VT_F64, 1, vr, x, 0, 1, 0); break;
-            case 27: h_get(0, VT_F64, 1, vr, 0, 0, 1); h_set(0, VT_F64, 2, vr, x, 0, 0, -1); break;
+            case 26: h_get(0, T_REAL, 1, vr, 1, 0, 0); h_set(0, T_REAL, 1, vr, x, 0, 1, 0); break;
+            case 27: h_get(0, T_REAL, 1, vr, 0, 0, 1); h_set(0, T_REAL, 2, vr, x, 0, 0, -1); break;
             case 28: h_get_state(0, 0, 1); h_set_state(0, 0, 1); h_free_state(0, 0, 1); break;
             case 29: h_free_state(0, 0, 2); h_set_state(0, 1, 2); h_free_state(0, 1, 3); break;
             case 30: h_debug(0, 1, 3); break;
@@ -1560,16 +972,16 @@ static void battery_values(void) {
     for (si = 0; si < 3; si++)
         for (vi = 0; vi < M.nvars; vi++) {
             const EVar *v = &M.vars[vi];
-            unsigned nsel = v->type == VT_F64 ? 33 : v->type == VT_I32 ? 10 : v->type == VT_BOOL ? 2 : 8;
-            if (v->type >= VT_MAIN) continue;
+            unsigned nsel = v->type == T_REAL ? 33 : v->type == T_INTEGER ? 10 : v->type == T_BOOLEAN ? 2 : 8;
+            if (v->type >= T_MAIN) continue;
             if (!bring_up(0, states[si])) continue;
             for (sel = 0; sel < nsel; sel++) {
                 double x = host_real_value(sel, v, zero);
                 int32_t iv = host_int_value(sel, v, zero);
                 bool bv = (sel & 1) != 0;
                 fmi3String sv = host_string_value(sel, v);
-                const void *val = v->type == VT_F64 ? (const void *)&x : v->type == VT_I32 ? (const void *)&iv
-                                : v->type == VT_BOOL ? (const void *)&bv : (const void *)&sv;
+                const void *val = v->type == T_REAL ? (const void *)&x : v->type == T_INTEGER ? (const void *)&iv
+                                : v->type == T_BOOLEAN ? (const void *)&bv : (const void *)&sv;
                 if (g_slot[0].state == ST_ERR && !h_simple(0, F_RESET)) break;
                 if (g_slot[0].state != states[si] && !bring_up(0, states[si])) break;
                 h_set(0, v->type, 1, &v->vr, val, 0, 0, 0);
@@ -1594,7 +1006,7 @@ static void battery_steps(void) {
             end_sequence();
         }
     /* stop time: up to it, then past it */
-    if (bring_up(0, ST_INST) && h_enter_init(0, 0, 0.0, 0.0, 1, 0.0025) && h_simple(0, F_EXIT_INIT)) {
+    if (bring_up(0, ST_INST) && h_setup(0, 0, 0.0, 0.0, 1, 0.0025) && h_simple(0, F_EXIT)) {
         h_do_step(0, 0.0, 1e-3, 0, 0);
         h_do_step(0, 1e-3, 1e-3, 0, 0);
         h_do_step(0, 2e-3, 1e-3, 0, 0);
@@ -1602,11 +1014,11 @@ static void battery_steps(void) {
     end_sequence();
     for (i = 0; i < 5; i++) { /* bad fmi3EnterInitializationMode arguments */
         if (!bring_up(0, ST_INST)) continue;
-        if (i == 0) h_enter_init(0, 0, 0.0, NAN, 0, 0.0);
-        if (i == 1) h_enter_init(0, 1, INFINITY, 0.0, 0, 0.0);
-        if (i == 2) h_enter_init(0, 0, 0.0, 1.0, 1, 0.5);
-        if (i == 3) h_enter_init(0, 0, 0.0, 0.0, 1, NAN);
-        if (i == 4) h_enter_init(0, 0, 0.0, -INFINITY, 1, 1.0);
+        if (i == 0) h_setup(0, 0, 0.0, NAN, 0, 0.0);
+        if (i == 1) h_setup(0, 1, INFINITY, 0.0, 0, 0.0);
+        if (i == 2) h_setup(0, 0, 0.0, 1.0, 1, 0.5);
+        if (i == 3) h_setup(0, 0, 0.0, 0.0, 1, NAN);
+        if (i == 4) h_setup(0, 0, 0.0, -INFINITY, 1, 1.0);
         end_sequence();
     }
 }
@@ -1706,11 +1118,11 @@ static void battery_instances(void) {
     end_sequence();
     /* instantiate variants */
     for (k = 1; k <= 4; k++) {
-        if (h_instantiate(0, k, 0, 0, 0, 0, 0, 0, 0, 0, 0) && h_enter_init(0, 0, 0.0, 0.0, 0, 0.0)) h_simple(0, F_EXIT_INIT);
+        if (h_instantiate(0, k, 0, 0, 0, 0, 0, 0, 0, 0, 0) && h_setup(0, 0, 0.0, 0.0, 0, 0.0)) h_simple(0, F_EXIT);
         h_free_instance(0);
     }
     for (k = 1; k <= 3; k++) { /* no, a file as, or a non-UTF-8 resource path */
-        if (h_instantiate(0, 0, 0, 0, k, 0, 0, 0, 0, 0, 0) && h_enter_init(0, 0, 0.0, 0.0, 0, 0.0)) h_simple(0, F_EXIT_INIT);
+        if (h_instantiate(0, 0, 0, 0, k, 0, 0, 0, 0, 0, 0) && h_setup(0, 0, 0.0, 0.0, 0, 0.0)) h_simple(0, F_EXIT);
         h_free_instance(0);
     }
     for (k = 1; k <= 3; k++) h_instantiate(0, 0, 0, k, 0, 0, 0, 0, 0, 0, 0);
@@ -1722,15 +1134,15 @@ static void battery_instances(void) {
     h_instantiate(0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0); /* requiredIntermediateVariables, no callback */
     h_free_instance(0);
     if (h_instantiate(0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1)) { /* no logger: errors stay silent, no crash */
-        h_enter_init(0, 0, 0.0, 0.0, 0, 0.0);
-        h_simple(0, F_EXIT_INIT);
+        h_setup(0, 0, 0.0, 0.0, 0, 0.0);
+        h_simple(0, F_EXIT);
         h_do_step(0, 0.0, 1e-3, 0, 0);
         h_do_step(0, 0.0, -1.0, 0, 0);
         h_simple(0, F_RESET);
     }
     end_sequence();
-    for (k = 0; k < 9; k++) h_bad_instance(k % 3, k);
-    for (k = 0; k < 27; k++) h_bad_instance(k % 3, k / 3);
+    for (k = 0; k < 9; k++) h_bad(k % 3, k);
+    for (k = 0; k < 27; k++) h_bad(k % 3, k / 3);
     h_version();
     end_sequence();
 }
@@ -1754,8 +1166,8 @@ static void one_cycle(void) {
     size_t n = 0;
     if (!bring_up(0, ST_STEP)) host_die("cycle: initialization failed");
     for (i = 0; i < 10; i++) h_do_step(0, i * 1e-3, 1e-3, 0, 0);
-    for (i = 0; i < M.n_by_type[VT_F64] && n < MAXN; i++) vr[n++] = M.vars[M.by_type[VT_F64][i]].vr;
-    if (n) h_get(0, VT_F64, n, vr, 0, 0, 0);
+    for (i = 0; i < M.n_by_type[T_REAL] && n < MAXN; i++) vr[n++] = M.vars[M.by_type[T_REAL][i]].vr;
+    if (n) h_get(0, T_REAL, n, vr, 0, 0, 0);
     if (M.can_get_set) h_get_state(0, 0, 0);
     h_simple(0, F_TERMINATE);
     end_sequence();

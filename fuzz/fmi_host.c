@@ -4,6 +4,7 @@
  */
 #define _GNU_SOURCE
 #include "fmi_host.h"
+#include "hers_hash.h"
 
 #include <float.h>
 #include <math.h>
@@ -113,9 +114,137 @@ Known *host_known_copy(const Known *src, int nvars) {
     return k;
 }
 
+/* ================================================================ target.tbl */
+Model M;
+
+static const char *const CAUS_NAMES[7] = {"parameter", "calculatedParameter", "input", "output", "local",
+                                          "independent", "structuralParameter"};
+static const char *const VARIABILITY_NAMES[5] = {"constant", "fixed", "tunable", "discrete", "continuous"};
+static const char *const INITIAL_NAMES[4] = {"-", "exact", "approx", "calculated"}; /* "-": none */
+
+static void read_flag(const char *line) {
+    char a[64];
+    int v = 0;
+    sscanf(line, "%*s %63s %d", a, &v);
+    if (strcmp(a, "canGetAndSetFMUstate") == 0) M.can_get_set = v;
+    else if (strcmp(a, "canSerializeFMUstate") == 0) M.can_serialize = v;
+    else if (strcmp(a, "providesDirectionalDerivative") == 0) M.provides_dd = v;
+    else if (strcmp(a, "canInterpolateInputs") == 0) M.can_interpolate = v;
+    else if (strcmp(a, "maxOutputDerivativeOrder") == 0) M.max_out_der = v;
+    else if (strcmp(a, "hasEventMode") == 0) M.has_event_mode = v;
+    else if (strcmp(a, "modelExchange") == 0) M.has_me = v;
+    else if (strcmp(a, "scheduledExecution") == 0) M.has_se = v;
+}
+
+static void read_option(const char *line) {
+    char b[64], a[4096];
+    if (sscanf(line, "%*s %63s %4095s", b, a) != 2) return;
+    if (strcmp(b, "libpython") == 0) snprintf(M.libpython, sizeof M.libpython, "%s", a);
+    else if (strcmp(b, "stateformat") == 0)
+        M.state_magic = strcmp(a, "hgs1") == 0 ? HGS1_MAGIC : strcmp(a, "hgs3") == 0 ? HGS3_MAGIC : 0u;
+    else if (strcmp(b, "stub") == 0) M.stub = atoi(a);
+    else if (strcmp(b, "literallog") == 0) M.literal_log = atoi(a);
+    else if (strcmp(b, "foreign") == 0) M.foreign = atoi(a);
+    else if (strcmp(b, "utf8") == 0) M.utf8 = atoi(a);
+}
+
+static void read_var(const char *path, const char *line, const char *const *type_names, int ntypes, int ncaus,
+                     int skip_unknown, int *cap) {
+    char a[4096], b[64], c[64], d[64], e[64], g[4096], h[64], i2[64], n[4096];
+    EVar *v;
+    if (sscanf(line, "%*s %63s %4095s %63s %63s %63s %4095s %63s %63s %4095s", b, a, c, d, e, g, h, i2, n) != 9)
+        host_fail_setup("%s: bad line: %s", path, line);
+    if (M.nvars == *cap) {
+        *cap = *cap ? 2 * *cap : 64;
+        M.vars = (EVar *)realloc(M.vars, (size_t)*cap * sizeof *M.vars);
+        if (M.vars == NULL) host_fail_setup("out of memory");
+    }
+    v = &M.vars[M.nvars];
+    memset(v, 0, sizeof *v);
+    v->type = host_lookup(b, type_names, ntypes);
+    v->causality = host_lookup(c, CAUS_NAMES, ncaus);
+    v->variability = host_lookup(d, VARIABILITY_NAMES, 5);
+    v->initial = host_lookup(e, INITIAL_NAMES, 4);
+    if (v->type < 0 && skip_unknown) return; /* Enumeration (an Int64 in FMI 3.0) and others: not driven */
+    if (v->type < 0 || v->causality < 0 || v->variability < 0 || v->initial < 0)
+        host_fail_setup("%s: bad line: %s", path, line);
+    v->vr = (uint32_t)strtoul(a, NULL, 10);
+    if (strcmp(g, "-") != 0) {
+        v->has_start = 1;
+        if (v->type == T_STRING || strcmp(b, "Binary") == 0) {
+            v->start_str = (char *)malloc(strlen(g) / 2 + 2);
+            if (v->start_str == NULL) host_fail_setup("out of memory");
+            host_unhex(g, v->start_str, strlen(g) / 2 + 2);
+        } else {
+            v->start = strtod(g, NULL);
+        }
+    }
+    if (strcmp(h, "-") != 0) v->has_min = 1, v->min = strtod(h, NULL);
+    if (strcmp(i2, "-") != 0) v->has_max = 1, v->max = strtod(i2, NULL);
+    host_unhex(n, v->name, sizeof v->name);
+    if (v->causality == CA_INDEPENDENT) M.time_index = M.nvars;
+    if (v->causality == CA_STRUCTURAL) M.n_structural++;
+    if (M.n_by_type[v->type] == MAX_VARS_PER_TYPE)
+        host_fail_setup("%s: more than %d variables of type %s", path, MAX_VARS_PER_TYPE, b);
+    M.by_type[v->type][M.n_by_type[v->type]++] = M.nvars;
+    M.nvars++;
+}
+
+void host_read_table(const char *dir, int major, const char *const *type_names, int ntypes, int ncaus,
+                     int skip_unknown) {
+    char path[2200], line[8192], k[64], a[4096];
+    FILE *f;
+    int cap = 0;
+    snprintf(path, sizeof path, "%s/target.tbl", dir);
+    f = fopen(path, "r");
+    if (f == NULL) host_fail_setup("cannot open %s", path);
+    memset(&M, 0, sizeof M);
+    host_identifier = M.identifier;
+    M.time_index = -1;
+    snprintf(M.dir, sizeof M.dir, "%s", dir);
+    while (fgets(line, sizeof line, f)) {
+        line[strcspn(line, "\r\n")] = '\0';
+        if (sscanf(line, "%63s", k) != 1) continue;
+        if (strcmp(k, "fmiVersion") == 0) {
+            if (sscanf(line, "%*s %63s", a) != 1 || a[0] != '0' + major || a[1] != '.')
+                host_fail_setup("%s: this engine drives FMI %d.0 only (fmiVersion %s)", path, major, a);
+        } else if (strcmp(k, "modelIdentifier") == 0) {
+            sscanf(line, "%*s %255s", M.identifier);
+        } else if (strcmp(k, "guid") == 0) {
+            sscanf(line, "%*s %4095s", a);
+            host_unhex(a, M.id, sizeof M.id);
+        } else if (strcmp(k, "flag") == 0) {
+            read_flag(line);
+        } else if (strcmp(k, "category") == 0) {
+            if (M.ncat < 16 && sscanf(line, "%*s %4095s", a) == 1) host_unhex(a, M.cats[M.ncat++], sizeof M.cats[0]);
+        } else if (strcmp(k, "var") == 0) {
+            read_var(path, line, type_names, ntypes, ncaus, skip_unknown, &cap);
+        } else if (strcmp(k, "option") == 0) {
+            read_option(line);
+        }
+    }
+    fclose(f);
+    if (M.identifier[0] == '\0' || M.id[0] == '\0')
+        host_fail_setup("%s lacks modelIdentifier or %s", path, major == 2 ? "guid" : "token");
+}
+
+const EVar *host_var_of(int type, uint32_t vr, int *index) {
+    int j;
+    for (j = 0; j < M.n_by_type[type]; j++) {
+        const EVar *v = &M.vars[M.by_type[type][j]];
+        if (v->vr == vr) {
+            if (index) *index = M.by_type[type][j];
+            return v;
+        }
+    }
+    return NULL;
+}
+
+int host_tracked(const EVar *v) {
+    return (v->causality == CA_INPUT || v->causality == CA_PARAMETER) && v->variability != VA_CONSTANT;
+}
+
 /* ================================================================ target.tbl text */
-const char *const host_variability_names[5] = {"constant", "fixed", "tunable", "discrete", "continuous"};
-const char *const host_initial_names[4] = {"-", "exact", "approx", "calculated"};
 
 void host_unhex(const char *hex, char *out, size_t cap) {
     size_t i = 0;
@@ -158,42 +287,14 @@ int host_is_utf8(const char *s) {
 }
 
 /* ================================================================ serialized states */
-unsigned host_fnv1a(const char *p) {
-    unsigned h = 2166136261u;
-    while (*p) {
-        h ^= (unsigned char)*p++;
-        h *= 16777619u;
-    }
-    return h;
-}
-
-unsigned host_crc32(const uint8_t *d, size_t n) {
-    unsigned crc = 0xFFFFFFFFu;
-    size_t i;
-    int k;
-    for (i = 0; i < n; i++) {
-        crc ^= d[i];
-        for (k = 0; k < 8; k++) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    return crc ^ 0xFFFFFFFFu;
-}
-
-void host_put_be32(uint8_t *p, unsigned v) {
-    p[0] = (uint8_t)(v >> 24), p[1] = (uint8_t)(v >> 16), p[2] = (uint8_t)(v >> 8), p[3] = (uint8_t)v;
-}
-
-unsigned host_get_be32(const uint8_t *p) {
-    return ((unsigned)p[0] << 24) | ((unsigned)p[1] << 16) | ((unsigned)p[2] << 8) | p[3];
-}
-
 void host_seal(uint8_t *d, size_t n, const char *id) {
-    host_put_be32(d + n - 8, host_fnv1a(id));
-    host_put_be32(d + n - 4, host_crc32(d, n - 4));
+    hers_put_be32(d + n - 8, hers_fnv1a(id));
+    hers_put_be32(d + n - 4, hers_crc32(d, n - 4));
 }
 
 int host_sealed(const Envelope *e, const uint8_t *d, size_t n) {
-    return e->magic && n >= e->header + HOST_ENVELOPE_TRAILER && host_get_be32(d) == e->magic &&
-           host_get_be32(d + n - 8) == host_fnv1a(e->id) && host_get_be32(d + n - 4) == host_crc32(d, n - 4);
+    return e->magic && n >= e->header + HOST_ENVELOPE_TRAILER && hers_get_be32(d) == e->magic &&
+           hers_get_be32(d + n - 8) == hers_fnv1a(e->id) && hers_get_be32(d + n - 4) == hers_crc32(d, n - 4);
 }
 
 static uint8_t *alloc_bytes(size_t n) {
@@ -214,7 +315,7 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
         if (nraw) memcpy(out->d, raw, nraw);
         out->corrupt = 1;
         if (host_sealed(e, out->d, nraw)) { /* a valid envelope by chance (or a fuzzer that learnt the CRC) */
-            out->corrupt = 0, out->forged = 1, out->taken = e->state_of(host_get_be32(out->d + 4));
+            out->corrupt = 0, out->forged = 1, out->taken = e->state_of(hers_get_be32(out->d + 4));
             out->bad_word = out->taken == 0;
         }
         return;
@@ -253,7 +354,7 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
     case 5:
         if (e->magic && n >= hd + tr) {
             unsigned w = (x & 0x80u) ? (1u << (arg % 10)) : arg;
-            host_put_be32(buf + 4, w);
+            hers_put_be32(buf + 4, w);
             host_seal(buf, n, e->id);
             out->forged = 1;
             out->taken = e->state_of(w);
@@ -280,6 +381,14 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
         }
         break;
     case 10: out->corrupt = 1; break;
+    case 13: /* the time of an FMI 3.0 envelope (bytes 8-15) NaN, inf or huge, resealed */
+        if (e->magic && hd >= 16 && n >= hd + tr) {
+            static const double odd[4] = {NAN, INFINITY, -INFINITY, 1e300};
+            memcpy(buf + 8, &odd[arg % 4], 8);
+            host_seal(buf, n, e->id);
+            out->forged = 1;
+        }
+        break;
     default: break;
     }
     out->n = n;

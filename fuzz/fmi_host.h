@@ -46,23 +46,62 @@ double engine_cycles(int warmup, int cycles, double *rss_per_cycle);
 /* Number of FMI calls made so far and of calls per status (0..4) (for the summary). */
 unsigned long engine_calls(unsigned long by_status[5]);
 
-/* ---------------------------------------------------------------- a variable as target.tbl describes it */
+/* ---------------------------------------------------------------- the FMU as target.tbl describes it */
 #define MAX_VARS_PER_TYPE 1024 /* more is refused at setup, never dropped: a dropped variable reads as unknown */
+#define MAX_TYPES 14           /* FMI 3.0 has 14 variable types, FMI 2.0 four */
 
-/* variability and initial are the same in FMI 2.0 and 3.0 (type and causality are the engine's) */
+/* the four types the engines set and read back, the same index in both versions (the FMI 3.0 engine calls
+ * the others, from T_MAIN on, as "other types") */
+enum { T_REAL = 0, T_INTEGER, T_BOOLEAN, T_STRING, T_MAIN };
+/* causality (FMI 3.0 adds structuralParameter), variability and initial are spelled alike in both */
+enum { CA_PARAMETER = 0, CA_CALCULATED, CA_INPUT, CA_OUTPUT, CA_LOCAL, CA_INDEPENDENT, CA_STRUCTURAL };
 enum { VA_CONSTANT = 0, VA_FIXED, VA_TUNABLE, VA_DISCRETE, VA_CONTINUOUS };
 enum { IN_NONE = 0, IN_EXACT, IN_APPROX, IN_CALCULATED };
-extern const char *const host_variability_names[5]; /* as target.tbl spells them */
-extern const char *const host_initial_names[4];      /* "-": no initial attribute */
 
 typedef struct {
-    int type, causality, variability, initial; /* the engine's enumerations */
-    uint32_t vr;                               /* fmi2ValueReference / fmi3ValueReference */
+    int type, causality, variability, initial;
+    uint32_t vr; /* fmi2ValueReference / fmi3ValueReference */
     int has_start, has_min, has_max;
     double start, min, max; /* numbers (Integer/Boolean as double) */
-    char *start_str;        /* String start */
+    char *start_str;        /* String (and FMI 3.0 Binary) start */
     char name[128];
 } EVar;
+
+#define HGS1_MAGIC 0x48475331u /* the guard's serialized states */
+#define HGS3_MAGIC 0x48475333u /* fmus/native's FMI 3.0 states */
+
+typedef struct {
+    char dir[2048], so_path[2400], resource[2600];
+    char identifier[256], id[256]; /* modelIdentifier, GUID / instantiation token */
+    int can_get_set, can_serialize, provides_dd, can_interpolate, max_out_der, has_event_mode, has_me, has_se;
+    int ncat;
+    char cats[16][64];
+    int nvars, time_index, n_structural;
+    EVar *vars;
+    int by_type[MAX_TYPES][MAX_VARS_PER_TYPE]; /* indices into vars, per type */
+    int n_by_type[MAX_TYPES];
+    /* options (fuzz/build.py) */
+    char libpython[2048]; /* dlopen'ed RTLD_GLOBAL before the FMU (pythonfmu needs it) */
+    unsigned state_magic; /* serialized states: magic, FMI state word, ..., id hash, CRC-32 (0: unknown) */
+    int stub;             /* the inner library is fuzz/stub_fmi2.c (fault injection, accounting) */
+    int literal_log;      /* messages are literal text with every '%' doubled (the guard) */
+    int foreign;          /* the FMU recognises foreign instance / FMU state pointers */
+    int utf8;             /* the FMU refuses strings that are not UTF-8 with an error */
+} Model;
+
+extern Model M;
+
+/* Reads dir/target.tbl into M for an engine of FMI major version `major` whose variable types target.tbl
+ * names type_names[0..ntypes) and whose causalities are the first ncaus; a variable of another type is
+ * skipped if skip_unknown, else refused.  Exits with a message on failure. */
+void host_read_table(const char *dir, int major, const char *const *type_names, int ntypes, int ncaus,
+                     int skip_unknown);
+
+/* The variable of type `type` with value reference vr (and its index in M.vars), or NULL. */
+const EVar *host_var_of(int type, uint32_t vr, int *index);
+
+/* An input or a parameter that is not constant: the host knows what it was set to last. */
+int host_tracked(const EVar *v);
 
 /* ---------------------------------------------------------------- what the host set last */
 /* Per variable (an array of nvars, indexed like the model's variables): the value last set successfully,
@@ -110,11 +149,6 @@ int host_lookup(const char *s, const char *const *names, int n);
 int host_is_utf8(const char *s);
 
 /* ---------------------------------------------------------------- serialized states */
-unsigned host_fnv1a(const char *p);                   /* FNV-1a 32 of a string (the GUID/token hash) */
-unsigned host_crc32(const uint8_t *d, size_t n);      /* CRC-32 (IEEE 802.3) */
-void host_put_be32(uint8_t *p, unsigned v);
-unsigned host_get_be32(const uint8_t *p);
-
 /* The envelope of a serialized state, as the guard (HGS1) and fmus/native's fmi3_api.c write it: magic (4
  * bytes, big endian), FMI state word (4), header - 8 more bytes, the payload, then the trailer: FNV-1a of
  * the GUID / instantiation token (4) and CRC-32 of everything before it (4). */
@@ -147,9 +181,9 @@ typedef struct {
 /* Mutation m of a serialized state (the fuzz input's OP_DESERIALIZE): 3 the raw bytes raw[0..nraw) (or
  * 6 without a blob, blob NULL); 7 an empty buffer, 8 a NULL pointer; of the blob (blob_n bytes of state
  * blob_taken): 1 truncated, 2 a byte flipped, 4 a payload byte flipped and resealed, 5 another FMI state
- * word, resealed, 6 sealed for another FMU, 9 the payload cut out, resealed, 10 grown by 1-64 bytes of x;
- * any other m: the blob as it is (the engine's own cases).  Without an envelope the resealing mutations
- * corrupt the bytes instead. */
+ * word, resealed, 6 sealed for another FMU, 9 the payload cut out, resealed, 10 grown by 1-64 bytes of x,
+ * 13 the time of an FMI 3.0 envelope (bytes 8-15) NaN, inf or huge, resealed; any other m: the blob as it
+ * is (11 and 12 are h_deserialize's).  Without an envelope the resealing mutations corrupt the bytes. */
 void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, int blob_taken, unsigned arg,
                  unsigned x, const uint8_t *raw, size_t nraw, Mutant *out);
 
@@ -185,6 +219,121 @@ double host_pick_step(Reader *r);
  * encoding does not depend on the compiler's order of evaluation; fuzz/seeds.py mirrors it). */
 double host_read_real(Reader *r, const EVar *v);
 int32_t host_read_int(Reader *r, const EVar *v);
+
+/* ---------------------------------------------------------------- what the host holds */
+#define NSLOTS 3  /* instances alive at once */
+#define NSTATES 4 /* FMU states held by the host */
+#define NBLOBS 3  /* serialized states held by the host */
+#define MAXN 8    /* value references per get/set call */
+
+/* the oracle states both versions have (bits); each engine adds its two others (4 and 8) */
+enum { ST_INST = 1, ST_INIT = 2, ST_TERM = 16, ST_ERR = 32, ST_FATAL = 64 };
+
+typedef struct {
+    int live, state, cbmode, event_mode, early_return, stop_defined, time_known;
+    double stop, t_next, time; /* time: what the independent variable reads (FMI 3.0) */
+    void *c;                   /* fmi2Component / fmi3Instance */
+    char name[64];
+    int msgs, worst_msg; /* messages of the current call */
+    Known *known;        /* per variable: the value last set successfully */
+} Slot;
+
+typedef struct {
+    int used, owner, taken, tainted, time_known;
+    double time;
+    void *s; /* fmi2FMUstate / fmi3FMUState */
+    Known *snap;
+} HState;
+
+typedef struct {
+    int used, taken, time_known;
+    double time;
+    uint8_t *d;
+    size_t n;
+    Known *snap;
+} Blob;
+
+extern Slot g_slot[NSLOTS];
+extern HState g_state[NSTATES];
+extern Blob g_blob[NBLOBS];
+
+/* ---------------------------------------------------------------- what an engine gives the host */
+/* The functions both versions have, first in each engine's list of functions (Fn). */
+enum { F_INSTANTIATE, F_FREE, F_DEBUG, F_EXIT, F_TERMINATE, F_RESET, F_GET_STATE, F_SET_STATE, F_FREE_STATE,
+       F_SER_SIZE, F_SER, F_DESER, F_DO_STEP, F_HOST_N };
+
+/* How the versions' rules differ where the host applies them. */
+typedef struct {
+    int step;              /* the oracle state of stepping (stepComplete / stepMode) */
+    Envelope env;          /* of serialized states (env.magic 0: opaque) */
+    const char *env_words; /* "the HGS1 header and trailer": named when a size is below them */
+    int size_twice;        /* ask the serialized size twice: an exact-size rule needs one answer */
+    int small_refused;     /* a buffer smaller than the size must be refused */
+    int sealed_written;    /* every blob written must be in a valid envelope */
+    int null_buf;          /* serializedState NULL is among the serialize cases */
+    int bad_word_any;      /* a resealed state with no valid FMI state word is refused, whatever made it */
+    int taint_forged;      /* an accepted forged state is unpredictable too */
+    int mutations;         /* OP_DESERIALIZE: mutations 0 .. mutations - 1 */
+    int vr_time;           /* pick_vr can pick the independent variable */
+    void (*unpredictable)(int k); /* after an accepted tainted state: checks and frees the instance;
+                                   * NULL: the instance is freed before the state is applied */
+} Rules;
+
+extern Rules R;
+
+/* Each engine defines these: the FMU's functions with the host's types (status as int), the name of
+ * function f, and the oracle's verdict on one call (1: allowed and OK or Warning). */
+const char *fn_name(int f);
+int check(Slot *s, int f, int status, int expect_error, const char *what);
+void begin(Slot *s);
+const char *status_name(int st);
+const char *st_name(int st);
+void api_free_instance(void *c);
+int api_set_debug(void *c, int on, size_t n, const char *const *cats);
+int api_get_state(void *c, void **st);
+int api_set_state(void *c, void *st);
+int api_free_state(void *c, void **st);
+int api_ser_size(void *c, void *st, size_t *size);
+int api_serialize(void *c, void *st, uint8_t *buf, size_t n);
+int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st);
+int h_simple(int k, int f);
+int h_setup(int k, int tol_def, double tol, double start, int stop_def, double stop);
+int h_do_step(int k, double t, double h, int no_prior, int null_mode);
+void h_bad(int which, int fn);
+void h_version(void);
+int engine_op(Reader *r, unsigned op, int k); /* the engine's own ops (0: not one) */
+void end_sequence(void);                       /* frees everything, checks the accounting */
+
+/* ---------------------------------------------------------------- the calls the host makes itself */
+void h_free_instance(int k);
+int h_debug(int k, int on, int ncat_mode);
+int h_get_state(int k, int j, int mode);  /* 0 into state j (overwrite if held), 1 NULL, 2 *FMUstate foreign */
+int h_set_state(int k, int j, int mode);  /* 0 state j, 1 NULL, 2 foreign */
+int h_free_state(int k, int j, int mode); /* 0 state j, 1 NULL, 2 *pointer NULL, 3 foreign */
+int h_ser_size(int k, int j, int mode, size_t *out); /* 0 state j, 1 size NULL, 2 state NULL, 3 foreign */
+/* delta: buffer = size + delta; TINY + n: n bytes; BAD_STATE + m: state NULL / foreign; NULL_BUF */
+#define TINY 100000
+#define BAD_STATE 200000
+#define NULL_BUF 300000
+int h_serialize(int k, int j, int b, int delta);
+int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *raw, size_t nraw);
+void *foreign_pointer(int which);
+/* after a set of n main-type values (vals: the values as Known) that succeeded (ok) or not */
+void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known *vals, int ok);
+/* after a get that succeeded: got[i] must read what was set last; extra(v, idx, i) first checks more */
+void host_check_read(const Slot *s, int type, size_t n, const uint32_t *vrs, const Known *got, const char *what,
+                     void (*extra)(const Slot *s, const EVar *v, int idx, const Known *got, const char *what));
+void host_drop_states(int free_odd_only); /* the end of a sequence: states, instances and blobs */
+
+/* ---------------------------------------------------------------- the decoder */
+/* the ops both versions decode alike; an engine lists its ops by these numbers (its own from OP_OWN) */
+enum { OP_INSTANTIATE, OP_FREE, OP_DEBUG, OP_SETUP, OP_EXIT, OP_TERMINATE, OP_RESET, OP_GET_STATE,
+       OP_SET_STATE, OP_FREE_STATE, OP_SER_SIZE, OP_SERIALIZE, OP_DESERIALIZE, OP_STEP, OP_STEP2, OP_BAD,
+       OP_VERSION, OP_FAULT, OP_BRING_UP, OP_OWN };
+extern const int engine_ops[];  /* op byte % engine_nops -> op */
+extern const int engine_nops;
+uint32_t pick_vr(Reader *r, int type);
+void host_run(const uint8_t *data, size_t size, int max_ops);
 
 /* ---------------------------------------------------------------- leak per instantiate/free cycle */
 size_t host_heap_in_use(void); /* live heap bytes (ASan's allocator, else mallinfo2) */

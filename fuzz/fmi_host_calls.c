@@ -1,0 +1,524 @@
+/*
+ * fmi_host_calls.c - what the FMI 2.0 and FMI 3.0 hosts do alike (fmi_host.h): the instances, FMU states
+ * and serialized states the host holds, the calls on them with their bookkeeping, the values set last,
+ * the end of a sequence and the byte decoder of the fuzz input.  The engines (fmi2_engine.c,
+ * fmi3_engine.c) give the FMU's functions, the oracle (check) and the rules where the versions differ (R).
+ */
+#define _GNU_SOURCE
+#include "fmi_host.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+Slot g_slot[NSLOTS];
+HState g_state[NSTATES];
+Blob g_blob[NBLOBS];
+
+/* ================================================================ instances */
+static void drop_states_of(int k) {
+    int j;
+    for (j = 0; j < NSTATES; j++)
+        if (g_state[j].used && g_state[j].owner == k) {
+            host_known_free(g_state[j].snap, M.nvars);
+            memset(&g_state[j], 0, sizeof g_state[j]);
+        }
+}
+
+void h_free_instance(int k) {
+    Slot *s = &g_slot[k];
+    if (!s->live) return;
+    begin(s);
+    api_free_instance(s->c);
+    host_calls++;
+    host_trace("%s(slot %d) [%s]", fn_name(F_FREE), k, st_name(s->state));
+    /* fmi2FreeInstance / fmi3FreeInstance free all the memory the FMU's functions allocated (FMI 2.0
+     * section 2.1.5, FMI 3.0 section 2.3.1), so the FMU states the host did not free are gone as well */
+    drop_states_of(k);
+    host_known_free(s->known, M.nvars);
+    memset(s, 0, sizeof *s);
+}
+
+int h_debug(int k, int on, int ncat_mode) {
+    Slot *s = &g_slot[k];
+    const char *cats[4];
+    size_t n = 0;
+    int expect_error = 0;
+    char what[96];
+    if (!s->live) return 0;
+    switch (ncat_mode % 5) {
+    case 0: n = 0; break;
+    case 1: cats[0] = M.ncat ? M.cats[0] : "logAll", n = 1; break;
+    case 2: cats[0] = "noSuchCategory", cats[1] = M.ncat > 1 ? M.cats[1] : "logAll", n = 2; break;
+    case 3: cats[0] = NULL, n = 1, expect_error = 1; break;
+    default: n = 3, expect_error = 1; break; /* categories NULL with n = 3 */
+    }
+    snprintf(what, sizeof what, "%s(slot %d, %d, n %lu, mode %d)", fn_name(F_DEBUG), k, on, (unsigned long)n,
+             ncat_mode % 5);
+    begin(s);
+    return check(s, F_DEBUG, api_set_debug(s->c, on, n, ncat_mode % 5 == 4 ? NULL : cats), expect_error, what);
+}
+
+/* ================================================================ values set and read */
+void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known *vals, int ok) {
+    size_t i, j;
+    for (i = 0; i < n; i++) {
+        int idx;
+        const EVar *v = host_var_of(type, vrs[i], &idx);
+        Known *kn;
+        if (v == NULL || !host_tracked(v)) continue;
+        kn = &s->known[idx];
+        free(kn->s);
+        memset(kn, 0, sizeof *kn);
+        if (!ok) continue; /* not applied, or partly: unknown */
+        *kn = vals[i];
+        kn->known = 1;
+        kn->s = NULL;
+        if (type == T_STRING) {
+            kn->s = strdup(vals[i].s);
+            if (kn->s == NULL) host_fail_setup("out of memory");
+        }
+    }
+    /* a vr set twice in one call: an FMU may apply them in any order */
+    for (i = 0; i < n; i++)
+        for (j = i + 1; j < n; j++)
+            if (vrs[i] == vrs[j]) {
+                int idx;
+                if (host_var_of(type, vrs[i], &idx) && host_tracked(&M.vars[idx])) {
+                    free(s->known[idx].s);
+                    memset(&s->known[idx], 0, sizeof(Known));
+                }
+            }
+}
+
+void host_check_read(const Slot *s, int type, size_t n, const uint32_t *vrs, const Known *got, const char *what,
+                     void (*extra)(const Slot *s, const EVar *v, int idx, const Known *got, const char *what)) {
+    size_t i;
+    for (i = 0; i < n; i++) {
+        int idx;
+        const EVar *v = host_var_of(type, vrs[i], &idx);
+        const Known *kn;
+        if (type == T_STRING) {
+            if (got[i].s == NULL) host_die("%s returned %s but value[%lu] is NULL", what, status_name(0),
+                                           (unsigned long)i);
+            (void)strlen(got[i].s); /* must be a readable C string (ASan checks the bytes) */
+        }
+        if (v == NULL) continue;
+        if (extra) extra(s, v, idx, &got[i], what);
+        if (!host_tracked(v)) continue;
+        kn = &s->known[idx];
+        if (!kn->known) continue;
+        switch (type) {
+        case T_REAL:
+            if (memcmp(&kn->r, &got[i].r, sizeof kn->r) != 0)
+                host_die("%s: %s reads %.17g but %.17g was set last", what, v->name, got[i].r, kn->r);
+            break;
+        case T_INTEGER:
+            if (kn->i != got[i].i)
+                host_die("%s: %s reads %d but %d was set last", what, v->name, (int)got[i].i, (int)kn->i);
+            break;
+        case T_BOOLEAN:
+            if ((kn->b != 0) != (got[i].b != 0))
+                host_die("%s: %s reads %d but %d was set last", what, v->name, got[i].b, kn->b);
+            break;
+        default:
+            if (strcmp(kn->s, got[i].s) != 0)
+                host_die("%s: %s reads '%.40s' but '%.40s' was set last", what, v->name, got[i].s, kn->s);
+        }
+    }
+}
+
+/* ================================================================ FMU states */
+static int free_state_slot(void) {
+    int j;
+    for (j = 0; j < NSTATES; j++)
+        if (!g_state[j].used) return j;
+    return -1;
+}
+
+void *foreign_pointer(int which) {
+    static uint64_t zeros[64];
+    int k;
+    if (which == 1) return zeros;
+    for (k = 0; k < NSLOTS; k++)
+        if (g_slot[k].live) return g_slot[k].c; /* an instance is not a state */
+    return zeros;
+}
+
+static void forget_state(HState *h) {
+    host_known_free(h->snap, M.nvars);
+    memset(h, 0, sizeof *h);
+}
+
+int h_get_state(int k, int j, int mode) {
+    Slot *s = &g_slot[k];
+    HState *h = &g_state[j];
+    const char *name = fn_name(F_GET_STATE);
+    void *fresh = NULL, **dst;
+    int expect_error, ok;
+    char what[96];
+    if (!s->live) return 0;
+    if (mode == 2 && !M.foreign) mode = 1;
+    expect_error = !M.can_get_set || mode != 0;
+    if (mode == 2) {
+        void *alien = foreign_pointer(j & 1);
+        snprintf(what, sizeof what, "%s(slot %d, *%s foreign)", name, k, name + 7);
+        begin(s);
+        ok = check(s, F_GET_STATE, api_get_state(s->c, &alien), 1, what);
+        if (alien != foreign_pointer(j & 1)) host_die("%s replaced the foreign pointer", what);
+        return ok;
+    }
+    dst = h->used ? &h->s : &fresh;
+    snprintf(what, sizeof what, "%s(slot %d, state %d%s%s)", name, k, j, h->used ? ", overwrite" : "",
+             mode == 1 ? ", NULL" : "");
+    begin(s);
+    ok = check(s, F_GET_STATE, api_get_state(s->c, mode == 1 ? NULL : dst), expect_error, what);
+    if (mode == 1) return ok;
+    if (!ok) {
+        if (!h->used && fresh != NULL && s->state != ST_FATAL)
+            host_die("%s failed but returned a state (it leaks)", what);
+        /* what a state holds, and which instance owns it, after a failed overwrite is not defined:
+         * the host forgets it (the FMU frees it with its instance) */
+        if (h->used) forget_state(h);
+        return 0;
+    }
+    if (*dst == NULL) host_die("%s returned %s but no state", what, status_name(0));
+    if (!h->used) {
+        h->used = 1;
+        h->s = fresh;
+    }
+    h->owner = k; /* an overwritten state now belongs to the instance that overwrote it */
+    host_known_free(h->snap, M.nvars);
+    h->snap = host_known_copy(s->known, M.nvars);
+    h->taken = s->state;
+    h->tainted = 0;
+    h->time_known = s->time_known;
+    h->time = s->time;
+    return 1;
+}
+
+int h_set_state(int k, int j, int mode) {
+    Slot *s = &g_slot[k];
+    HState *h = &g_state[j];
+    int ok;
+    char what[96];
+    if (!s->live) return 0;
+    if (mode == 2 && !M.foreign) mode = 1; /* a foreign pointer is undefined behaviour otherwise */
+    if (mode == 0 && !h->used) return 0;
+    snprintf(what, sizeof what, "%s(slot %d, state %d, mode %d)", fn_name(F_SET_STATE), k, j, mode);
+    begin(s);
+    ok = check(s, F_SET_STATE, api_set_state(s->c, mode == 0 ? h->s : mode == 1 ? NULL : foreign_pointer(j & 1)),
+               mode != 0 || !M.can_get_set, what);
+    if (!ok) return 0;
+    if (h->tainted && R.unpredictable == NULL) {
+        /* an accepted corrupted state: nothing is known any more; let the instance go */
+        h_free_instance(k);
+        return 1;
+    }
+    s->state = h->taken;
+    host_known_free(s->known, M.nvars);
+    s->known = host_known_copy(h->snap, M.nvars);
+    s->time_known = h->time_known;
+    s->time = h->time;
+    s->t_next = NAN;
+    if (h->tainted) R.unpredictable(k);
+    return 1;
+}
+
+int h_free_state(int k, int j, int mode) {
+    Slot *s = &g_slot[k];
+    HState *h = &g_state[j];
+    void *tmp = NULL;
+    int r;
+    char what[96];
+    if (!s->live) return 0;
+    if (mode == 3 && !M.foreign) mode = 1;
+    if (mode == 0 && !h->used) return 0;
+    if (mode == 3) tmp = foreign_pointer(j & 1);
+    snprintf(what, sizeof what, "%s(slot %d, state %d, mode %d)", fn_name(F_FREE_STATE), k, j, mode);
+    begin(s);
+    r = api_free_state(s->c, mode == 0 ? &h->s : mode == 1 ? NULL : &tmp);
+    check(s, F_FREE_STATE, r, (mode == 1 || mode == 3 || !M.can_get_set), what);
+    if (mode == 0) {
+        /* the state is released (the guard releases its part even in fatal); the pointer is set to NULL
+         * if the call succeeded */
+        if (r <= 1 && h->s != NULL)
+            host_die("%s returned %s but did not set the pointer to NULL", what, status_name(r));
+        if (h->s == NULL || r <= 1 || s->state == ST_FATAL) forget_state(h);
+    }
+    return r <= 1;
+}
+
+int h_ser_size(int k, int j, int mode, size_t *out) {
+    Slot *s = &g_slot[k];
+    HState *h = &g_state[j];
+    size_t size = 0;
+    int ok;
+    char what[96];
+    void *st;
+    if (!s->live) return 0;
+    if (mode == 3 && !M.foreign) mode = 2;
+    if (mode != 2 && mode != 3 && !h->used) return 0;
+    st = mode == 2 ? NULL : mode == 3 ? foreign_pointer(j & 1) : h->s;
+    snprintf(what, sizeof what, "%s(slot %d, state %d, mode %d)", fn_name(F_SER_SIZE), k, j, mode);
+    begin(s);
+    ok = check(s, F_SER_SIZE, api_ser_size(s->c, st, mode == 1 ? NULL : &size), mode != 0 || !M.can_serialize,
+               what);
+    if (ok && R.env.magic && size < R.env.header + HOST_ENVELOPE_TRAILER)
+        host_die("%s gave %lu bytes, less than %s", what, (unsigned long)size, R.env_words);
+    if (ok && size > ((size_t)1 << 28)) host_die("%s gave an implausible %lu bytes", what, (unsigned long)size);
+    if (out) *out = size;
+    return ok;
+}
+
+int h_serialize(int k, int j, int b, int delta) {
+    Slot *s = &g_slot[k];
+    HState *h = &g_state[j];
+    Blob *bl = &g_blob[b];
+    const char *name = fn_name(F_SER);
+    size_t size = 0, n;
+    uint8_t *buf;
+    int ok, consistent = 1;
+    char what[112];
+    if (!s->live) return 0;
+    if (delta >= BAD_STATE && (!R.null_buf || delta < NULL_BUF)) {
+        uint8_t tmp[64];
+        void *st = delta == BAD_STATE || !M.foreign ? NULL : foreign_pointer(j & 1);
+        snprintf(what, sizeof what, "%s(slot %d, %s state)", name, k, st ? "a foreign" : "a NULL");
+        begin(s);
+        return check(s, F_SER, api_serialize(s->c, st, tmp, sizeof tmp), 1, what);
+    }
+    if (!h->used) return 0;
+    if (!h_ser_size(k, j, 0, &size)) return 0;
+    if (!s->live) return 0;
+    if (R.size_twice) {
+        /* the exact-size rule needs an inner library that gives one size per state; an inner that
+         * changes its answer (a stub fault) leaves the right size undefined */
+        size_t again = 0;
+        if (!h_ser_size(k, j, 0, &again) || !s->live) return 0;
+        consistent = again == size;
+    }
+    if (delta == NULL_BUF) {
+        snprintf(what, sizeof what, "%s(slot %d, state %d, serializedState NULL)", name, k, j);
+        begin(s);
+        return check(s, F_SER, api_serialize(s->c, h->s, NULL, size), size > 0, what);
+    }
+    if (delta >= TINY) delta = (int)(delta - TINY) - (int)size;
+    if (delta < 0 && (size_t)(-delta) > size) delta = -(int)size;
+    n = size + (size_t)(long)delta;
+    buf = (uint8_t *)malloc(n ? n : 1);
+    if (buf == NULL) host_fail_setup("out of memory");
+    memset(buf, 0xA5, n ? n : 1);
+    snprintf(what, sizeof what, "%s(slot %d, state %d, %lu bytes of %lu)", name, k, j, (unsigned long)n,
+             (unsigned long)size);
+    begin(s);
+    /* a buffer smaller than the size given cannot hold the state; states with no length field (the
+     * envelopes) are taken only at the exact size */
+    ok = check(s, F_SER, api_serialize(s->c, h->s, buf, n),
+               (R.small_refused && delta < 0) || (R.env.magic && delta != 0 && consistent), what);
+    if (!ok || delta != 0) { /* keep only exact blobs: they are what hosts store */
+        free(buf);
+        return ok;
+    }
+    if (R.sealed_written && R.env.magic && !host_sealed(&R.env, buf, n))
+        host_die("%s wrote a blob whose envelope is not valid", what);
+    free(bl->d);
+    host_known_free(bl->snap, M.nvars);
+    bl->used = 1;
+    bl->d = buf;
+    bl->n = n;
+    bl->taken = h->taken;
+    bl->time_known = h->time_known && !h->tainted;
+    bl->time = h->time;
+    bl->snap = h->tainted ? host_known_new(M.nvars) : host_known_copy(h->snap, M.nvars);
+    return 1;
+}
+
+/* m: the mutation of host_mutate, or 11 into a held state, 12 into a foreign *FMUstate */
+int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *raw, size_t nraw) {
+    Slot *s = &g_slot[k];
+    Blob *bl = &g_blob[b];
+    const char *name = fn_name(F_DESER);
+    int into = -1, j, ok;
+    void *fresh = NULL, **dst = &fresh;
+    Mutant mu;
+    char what[128];
+    if (!s->live) return 0;
+    if (m != 3 && m != 7 && m != 8 && m != 6 && !bl->used) m = 3;
+    host_mutate(&R.env, m, bl->used ? bl->d : NULL, bl->n, bl->taken, arg, x, raw, nraw, &mu);
+    if (bl->used && m == 12 && M.foreign) { /* into a foreign *FMUstate: refused, the pointer left alone */
+        void *alien = foreign_pointer((int)arg & 1);
+        snprintf(what, sizeof what, "%s(slot %d, into a foreign pointer)", name, k);
+        begin(s);
+        ok = check(s, F_DESER, api_deserialize(s->c, mu.d, mu.n, &alien), 1, what);
+        if (alien != foreign_pointer((int)arg & 1)) host_die("%s replaced the foreign pointer", what);
+        free(mu.d);
+        return ok;
+    }
+    if (bl->used && m == 11) {
+        for (j = 0; j < NSTATES; j++)
+            if (g_state[(j + (int)arg) % NSTATES].used) { /* any held state, also another instance's */
+                into = (j + (int)arg) % NSTATES;
+                break;
+            }
+        if (into >= 0) dst = &g_state[into].s;
+    }
+    if (into < 0 && free_state_slot() < 0) {
+        free(mu.d);
+        return 0;
+    }
+    snprintf(what, sizeof what, "%s(slot %d, %lu bytes, mutation %d%s)", name, k, (unsigned long)mu.n, m,
+             into >= 0 ? ", into a held state" : "");
+    begin(s);
+    ok = check(s, F_DESER, api_deserialize(s->c, mu.null_ptr ? NULL : mu.d, mu.n, dst),
+               !M.can_serialize || mu.null_ptr || (mu.corrupt && R.env.magic) ||
+                   (mu.bad_word && R.env.magic && (R.bad_word_any || m == 5)),
+               what);
+    free(mu.d);
+    if (!ok) {
+        if (into < 0 && fresh != NULL && s->state != ST_FATAL)
+            host_die("%s failed but returned a state (it leaks)", what);
+        if (into >= 0) forget_state(&g_state[into]); /* as for a failed overwrite in h_get_state */
+        return 0;
+    }
+    if (*dst == NULL) host_die("%s returned %s but no state", what, status_name(0));
+    if (into < 0) {
+        into = free_state_slot();
+        g_state[into].used = 1;
+        g_state[into].s = fresh;
+    }
+    g_state[into].owner = k;
+    host_known_free(g_state[into].snap, M.nvars);
+    if (mu.corrupt || mu.forged) {
+        g_state[into].snap = host_known_new(M.nvars);
+        g_state[into].taken = mu.taken ? mu.taken : ST_ERR;
+        g_state[into].tainted = R.taint_forged || mu.corrupt || mu.taken == 0;
+        g_state[into].time_known = 0;
+    } else {
+        g_state[into].snap = host_known_copy(bl->snap, M.nvars);
+        g_state[into].taken = bl->taken;
+        g_state[into].tainted = 0;
+        g_state[into].time_known = bl->time_known;
+        g_state[into].time = bl->time;
+    }
+    return 1;
+}
+
+/* ================================================================ the end of a sequence */
+void host_drop_states(int free_odd_only) {
+    int j, k;
+    for (j = 0; j < NSTATES; j++)
+        if (g_state[j].used && g_slot[g_state[j].owner].live && (!free_odd_only || (j & 1)))
+            h_free_state(g_state[j].owner, j, 0); /* the others: left to the FMU's free instance */
+    for (k = 0; k < NSLOTS; k++) h_free_instance(k);
+    for (j = 0; j < NSTATES; j++) forget_state(&g_state[j]);
+    for (j = 0; j < NBLOBS; j++) {
+        free(g_blob[j].d);
+        host_known_free(g_blob[j].snap, M.nvars);
+        memset(&g_blob[j], 0, sizeof g_blob[j]);
+    }
+}
+
+/* ================================================================ the fuzz decoder */
+uint32_t pick_vr(Reader *r, int type) {
+    unsigned b = host_u8(r);
+    uint8_t x[4] = {0};
+    if (b < 200 && M.n_by_type[type] > 0) return M.vars[M.by_type[type][b % M.n_by_type[type]]].vr;
+    if (b < (R.vr_time ? 224u : 225u) && M.nvars > 0) return M.vars[b % M.nvars].vr; /* maybe another type's */
+    if (R.vr_time && b == 224 && M.time_index >= 0) return M.vars[M.time_index].vr; /* the independent one */
+    if (b < 240) return (uint32_t)(b - 225 + 1000);
+    host_raw(r, x, 4);
+    return (uint32_t)x[0] << 24 | (uint32_t)x[1] << 16 | (uint32_t)x[2] << 8 | x[3];
+}
+
+static void run_state_op(Reader *r, unsigned op, int k) {
+    unsigned a = host_u8(r), b;
+    switch (op) {
+    case OP_GET_STATE: h_get_state(k, (int)(a % NSTATES), (a & 0xF0) == 0xF0 ? 1 + (int)((a >> 2) & 1) : 0); break;
+    case OP_SET_STATE: h_set_state(k, (int)(a % NSTATES), (a >> 6) == 3 ? 1 + (int)((a >> 5) & 1) : 0); break;
+    case OP_FREE_STATE: h_free_state(k, (int)(a % NSTATES), (a >> 6) == 3 ? 1 + (int)((a >> 4) % 3) : 0); break;
+    case OP_SER_SIZE:
+        h_ser_size(k, (int)(a % NSTATES), (a & 0xF0) == 0xF0 ? 1 + (int)((a >> 2) & 3) % 3 : 0, NULL);
+        break;
+    case OP_SERIALIZE: {
+        int delta;
+        b = host_u8(r);
+        delta = b < 200 ? 0 : b < 215 ? -(int)(b - 199) : b < 225 ? TINY + (int)(b - 215)
+              : b < 240 ? (int)(b - 224) : b < 250 ? BAD_STATE + (int)(b & 1)
+              : R.null_buf && b < 253 ? NULL_BUF : 1 << 20;
+        h_serialize(k, (int)(a % NSTATES), (int)((a >> 2) % NBLOBS), delta);
+        break;
+    }
+    default: { /* OP_DESERIALIZE */
+        unsigned m, arg, x;
+        uint8_t bytes[512];
+        size_t nraw = 0;
+        m = host_u8(r) % (unsigned)R.mutations;
+        arg = host_u8(r);
+        arg |= host_u8(r) << 8;
+        x = host_u8(r);
+        if (m == 3) {
+            nraw = host_u8(r) * 2u;
+            host_raw(r, bytes, nraw);
+        }
+        h_deserialize(k, (int)(a % NBLOBS), (int)m, arg, x, bytes, nraw);
+        break;
+    }
+    }
+}
+
+static void run_op(Reader *r) {
+    unsigned op = (unsigned)engine_ops[host_u8(r) % (unsigned)engine_nops], a, b;
+    int k = (int)(host_u8(r) % NSLOTS);
+    Slot *s = &g_slot[k];
+    if (!s->live && op != OP_INSTANTIATE && op != OP_FAULT && op != OP_BAD && op != OP_VERSION &&
+        op != OP_BRING_UP)
+        op = OP_INSTANTIATE;
+    switch (op) {
+    case OP_FREE: h_free_instance(k); break;
+    case OP_DEBUG:
+        a = host_u8(r);
+        b = host_u8(r);
+        h_debug(k, (int)(a & 1), (int)b);
+        break;
+    case OP_SETUP: {
+        unsigned f = host_u8(r);
+        double start = (f & 4) ? host_read_real(r, NULL) : 0.0;
+        double stop = (f & 2) ? host_read_real(r, NULL) : 1.0;
+        double tol = (f & 1) ? host_read_real(r, NULL) : 1e-6;
+        if ((f & 0x18) == 0x18) stop = start + 0.05; /* a near stop time: exercises the stopTime rule */
+        h_setup(k, (int)(f & 1), tol, start, (int)((f >> 1) & 1) || (f & 0x18) == 0x18, stop);
+        break;
+    }
+    case OP_EXIT: h_simple(k, F_EXIT); break;
+    case OP_TERMINATE: h_simple(k, F_TERMINATE); break;
+    case OP_RESET: h_simple(k, F_RESET); break;
+    case OP_GET_STATE: case OP_SET_STATE: case OP_FREE_STATE: case OP_SER_SIZE: case OP_SERIALIZE:
+    case OP_DESERIALIZE: run_state_op(r, op, k); break;
+    case OP_STEP: {
+        double t = host_pick_time(r, s->t_next), h = host_pick_step(r);
+        a = host_u8(r);
+        h_do_step(k, t, h, (int)(a & 1), (a & 0xF0) == 0xF0 ? 1 + (int)((a >> 1) & 3) : 0);
+        break;
+    }
+    case OP_STEP2: h_do_step(k, isnan(s->t_next) ? 0.0 : s->t_next, 1e-3, 0, 0); break;
+    case OP_BAD:
+        a = host_u8(r);
+        h_bad((int)(a % 3), (int)(a >> 2));
+        break;
+    case OP_VERSION: h_version(); break;
+    default: engine_op(r, op, k); break;
+    }
+}
+
+void host_run(const uint8_t *data, size_t size, int max_ops) {
+    Reader r;
+    int ops = 0;
+    r.p = data;
+    r.n = size;
+    r.i = 0;
+    host_trace_reset();
+    while (r.i < r.n && ops++ < max_ops) run_op(&r);
+    end_sequence();
+}
