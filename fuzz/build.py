@@ -50,7 +50,7 @@ HERE = Path(__file__).resolve().parent
 CORPUS = HERE / "corpus"
 SUPPRESSIONS = HERE / "lsan_cpython.supp"
 #: the host code both engines share (fuzz/fmi_host.h), and where hers_hash.h (CRC-32, FNV-1a) lives
-HOST_SOURCES = ("fmi_host.c", "fmi_host_calls.c")
+HOST_SOURCES = ("fmi_host.c", "fmi_host_calls.c", "fmi_battery.c")
 HASH_DIR = ROOT / "fmus" / "native" / "src"
 
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g",

@@ -291,6 +291,9 @@ static void state_rules(void) {
     R.env_words = "the HGS1 header and trailer";
     R.size_twice = e.magic != 0;
     R.mutations = 13;
+    R.battery_calls = 30;
+    R.bool_values = 7;
+    R.setup_cases = 4;
 }
 
 /* ================================================================ the calls */
@@ -787,200 +790,97 @@ int engine_op(Reader *r, unsigned op, int k) {
     }
 }
 
-/* ================================================================ the battery */
+/* ================================================================ the battery (fmi_battery.c) */
+int h_instantiate_default(int k, int logging) {
+    return h_instantiate(k, 0, fmi2CoSimulation, 0, 0, 0, 0, logging);
+}
+
+int h_init(int k, int tol_def, double tol, double start, int stop_def, double stop) {
+    return h_setup(k, tol_def, tol, start, stop_def, stop) && h_simple(k, F_ENTER);
+}
+
+int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
+    static const uint8_t zero[8] = {0};
+    fmi2Real x = host_real_value(sel, v, zero);
+    fmi2Integer iv = host_int_value(sel, v, zero);
+    fmi2Boolean bv = bool_value(sel);
+    fmi2String sv = host_string_value(sel, v);
+    return h_set(k, type, 1, &vr, type == T_REAL ? (const void *)&x : type == T_INTEGER ? (const void *)&iv
+                                 : type == T_BOOLEAN ? (const void *)&bv : (const void *)&sv, 0, 0);
+}
+
+int h_get_n(int k, int type, size_t n, const uint32_t *vrs) { return h_get(k, type, n, vrs, 0, 0); }
+
 static void initialize(int k) {
-    if (h_setup(k, 0, 0.0, 0.0, 0, 0.0) && h_simple(k, F_ENTER) && h_simple(k, F_EXIT)) h_do_step(k, 0.0, 1e-3, 0, 0);
+    if (h_init(k, 0, 0.0, 0.0, 0, 0.0) && h_simple(k, F_EXIT)) h_do_step(k, 0.0, 1e-3, 0, 0);
 }
 
-static int bring_up(int k, int to) {
-    if (!h_instantiate(k, 0, fmi2CoSimulation, 0, 0, 0, 0, 1)) host_die("battery: fmi2Instantiate failed");
-    if (to == ST_INST) return 1;
-    if (!h_setup(k, 0, 0.0, 0.0, 0, 0.0)) return 0;
-    if (!h_simple(k, F_ENTER)) return 0;
-    if (to == ST_INIT) return 1;
-    if (!h_simple(k, F_EXIT)) return 0;
-    if (to == ST_SC) return 1;
-    if (to == ST_TERM) {
-        if (!h_do_step(k, 0.0, 1e-3, 0, 0)) return 0;
-        return h_simple(k, F_TERMINATE);
-    }
-    if (to == ST_ERR) {
-        fmi2ValueReference vr = 0xFFFFFFF0u;
-        fmi2Real x = 0;
-        h_set(k, T_REAL, 1, &vr, &x, 0, 0);
-        return g_slot[k].state == ST_ERR;
-    }
-    return 1;
-}
-
-static const int BATTERY_STATES[] = {ST_INST, ST_INIT, ST_SC, ST_TERM, ST_ERR};
-
-/* Every function in every state, with valid and invalid arguments. */
-static void battery_calls_in_states(void) {
-    size_t si;
-    int f;
-    for (si = 0; si < sizeof BATTERY_STATES / sizeof BATTERY_STATES[0]; si++) {
-        for (f = 0; f < 30; f++) {
-            fmi2ValueReference vr[2];
-            fmi2Real x[2] = {1.0, 2.0};
-            fmi2Integer iv[1] = {1};
-            fmi2Boolean bv[1] = {fmi2True};
-            fmi2String sv[1] = {"s"};
-            int t = f % 4;
-            if (!bring_up(0, BATTERY_STATES[si])) continue;
-            vr[0] = M.n_by_type[t] ? M.vars[M.by_type[t][0]].vr : 0;
-            vr[1] = M.n_by_type[t] > 1 ? M.vars[M.by_type[t][1]].vr : vr[0];
-            switch (f) {
-            case 0: h_setup(0, 1, 1e-6, 0.0, 1, 1.0); break;
-            case 1: h_simple(0, F_ENTER); break;
-            case 2: h_simple(0, F_EXIT); break;
-            case 3: h_simple(0, F_TERMINATE); break;
-            case 4: h_simple(0, F_RESET); break;
-            case 5: case 6: case 7: case 8: h_get(0, f - 5, 2, vr, 0, 0); break;
-            case 9: h_set(0, T_REAL, 2, vr, x, 0, 0); break;
-            case 10: h_set(0, T_INTEGER, 1, vr, iv, 0, 0); break;
-            case 11: h_set(0, T_BOOLEAN, 1, vr, bv, 0, 0); break;
-            case 12: h_set(0, T_STRING, 1, vr, sv, 0, 0); break;
-            case 13: h_get_state(0, 0, 0); h_set_state(0, 0, 0); h_free_state(0, 0, 0); break;
-            case 14: h_get_state(0, 0, 0); h_serialize(0, 0, 0, 0); h_deserialize(0, 0, 0, 0, 0, NULL, 0); break;
-            case 15: h_do_step(0, 0.0, 1e-3, 0, 0); break;
-            case 16: h_simple(0, F_CANCEL); break;
-            case 17: case 18: case 19: case 20: case 21:
-                h_status(0, f - 17, fmi2LastSuccessfulTime, 0);
-                h_status(0, f - 17, fmi2Terminated, 0);
-                h_status(0, f - 17, fmi2DoStepStatus, f == 21);
-                break;
-            case 22: h_derivatives(0, 0, 1, vr, 1, 1.0, 0); break;
-            case 23: h_derivatives(0, 1, 1, vr, 1, 1.0, 0); break;
-            case 24: h_derivatives(0, 2, 1, vr, 1, 0.0, 0); break;
-            case 25: h_debug(0, 1, 1); h_debug(0, 0, 2); break;
-            case 26: h_get(0, T_REAL, 1, vr, 1, 0); h_set(0, T_REAL, 1, vr, x, 0, 1); break;
-            case 27: h_get_state(0, 0, 1); h_set_state(0, 0, 1); h_free_state(0, 0, 1); break;
-            case 28: h_free_state(0, 0, 2); h_set_state(0, 1, 2); h_free_state(0, 1, 3); break;
-            default: h_version(); break;
-            }
-            end_sequence();
-        }
+void battery_call(int f, int si, const uint32_t *vr) {
+    fmi2Real x[2] = {1.0, 2.0};
+    fmi2Integer iv[1] = {1};
+    fmi2Boolean bv[1] = {fmi2True};
+    fmi2String sv[1] = {"s"};
+    (void)si;
+    switch (f) {
+    case 0: h_setup(0, 1, 1e-6, 0.0, 1, 1.0); break;
+    case 1: h_simple(0, F_ENTER); break;
+    case 2: h_simple(0, F_EXIT); break;
+    case 3: h_simple(0, F_TERMINATE); break;
+    case 4: h_simple(0, F_RESET); break;
+    case 5: case 6: case 7: case 8: h_get(0, f - 5, 2, vr, 0, 0); break;
+    case 9: h_set(0, T_REAL, 2, vr, x, 0, 0); break;
+    case 10: h_set(0, T_INTEGER, 1, vr, iv, 0, 0); break;
+    case 11: h_set(0, T_BOOLEAN, 1, vr, bv, 0, 0); break;
+    case 12: h_set(0, T_STRING, 1, vr, sv, 0, 0); break;
+    case 13: h_get_state(0, 0, 0); h_set_state(0, 0, 0); h_free_state(0, 0, 0); break;
+    case 14: h_get_state(0, 0, 0); h_serialize(0, 0, 0, 0); h_deserialize(0, 0, 0, 0, 0, NULL, 0); break;
+    case 15: h_do_step(0, 0.0, 1e-3, 0, 0); break;
+    case 16: h_simple(0, F_CANCEL); break;
+    case 17: case 18: case 19: case 20: case 21:
+        h_status(0, f - 17, fmi2LastSuccessfulTime, 0);
+        h_status(0, f - 17, fmi2Terminated, 0);
+        h_status(0, f - 17, fmi2DoStepStatus, f == 21);
+        break;
+    case 22: h_derivatives(0, 0, 1, vr, 1, 1.0, 0); break;
+    case 23: h_derivatives(0, 1, 1, vr, 1, 1.0, 0); break;
+    case 24: h_derivatives(0, 2, 1, vr, 1, 0.0, 0); break;
+    case 25: h_debug(0, 1, 1); h_debug(0, 0, 2); break;
+    case 26: h_get(0, T_REAL, 1, vr, 1, 0); h_set(0, T_REAL, 1, vr, x, 0, 1); break;
+    case 27: h_get_state(0, 0, 1); h_set_state(0, 0, 1); h_free_state(0, 0, 1); break;
+    case 28: h_free_state(0, 0, 2); h_set_state(0, 1, 2); h_free_state(0, 1, 3); break;
+    default: h_version(); break;
     }
 }
 
-/* Every variable set to every interesting value in every state where it may or may not be set. */
-static void battery_values(void) {
-    static const int states[] = {ST_INST, ST_INIT, ST_SC};
-    size_t si;
-    int vi;
-    unsigned sel;
-    uint8_t zero[8] = {0};
-    for (si = 0; si < 3; si++)
-        for (vi = 0; vi < M.nvars; vi++) {
-            const EVar *v = &M.vars[vi];
-            unsigned nsel = v->type == T_REAL ? 33 : v->type == T_INTEGER ? 10 : v->type == T_BOOLEAN ? 7 : 8;
-            if (!bring_up(0, states[si])) continue;
-            for (sel = 0; sel < nsel; sel++) {
-                fmi2Real x = host_real_value(sel, v, zero);
-                fmi2Integer iv = host_int_value(sel, v, zero);
-                fmi2Boolean bv = bool_value(sel);
-                fmi2String sv = host_string_value(sel, v);
-                const void *val = v->type == T_REAL ? (const void *)&x : v->type == T_INTEGER ? (const void *)&iv
-                                : v->type == T_BOOLEAN ? (const void *)&bv : (const void *)&sv;
-                if (g_slot[0].state == ST_ERR && !h_simple(0, F_RESET)) break;
-                if (g_slot[0].state != states[si] && !bring_up(0, states[si])) break;
-                h_set(0, v->type, 1, &v->vr, val, 0, 0);
-                if (g_slot[0].live && (g_slot[0].state & (ST_INIT | ST_SC))) h_get(0, v->type, 1, &v->vr, 0, 0);
-                if (g_slot[0].live && g_slot[0].state == ST_SC) h_do_step(0, g_slot[0].t_next, 1e-3, 0, 0);
-            }
-            end_sequence();
-        }
-}
-
-/* Odd step sizes and times, and the stop time. */
-static void battery_steps(void) {
-    static const double hs[] = {0.0, -0.0, -1e-3, 1e-300, 5e-324, DBL_MIN, 1e-9, 1e-3, 1.0, 1e3, 1e300,
-                                INFINITY, -INFINITY, NAN};
-    static const double ts[] = {0.0, -1.0, 1e300, -1e300, NAN, INFINITY, 5e-324};
-    size_t i, j;
-    for (i = 0; i < sizeof hs / sizeof hs[0]; i++)
-        for (j = 0; j < sizeof ts / sizeof ts[0]; j++) {
-            if (!bring_up(0, ST_SC)) continue;
-            h_do_step(0, ts[j], hs[i], (int)(i & 1), 0);
-            if (g_slot[0].live && g_slot[0].state == ST_SC) h_do_step(0, g_slot[0].t_next, hs[i], 0, 0);
-            end_sequence();
-        }
-    /* stop time: up to it, then past it */
-    if (bring_up(0, ST_INST) && h_setup(0, 0, 0.0, 0.0, 1, 0.0025) && h_simple(0, F_ENTER) && h_simple(0, F_EXIT)) {
-        h_do_step(0, 0.0, 1e-3, 0, 0);
-        h_do_step(0, 1e-3, 1e-3, 0, 0);
-        h_do_step(0, 2e-3, 1e-3, 0, 0);
-    }
-    end_sequence();
-    for (i = 0; i < 4; i++) { /* bad setupExperiment arguments */
-        if (!bring_up(0, ST_INST)) continue;
-        if (i == 0) h_setup(0, 0, 0.0, NAN, 0, 0.0);
-        if (i == 1) h_setup(0, 1, INFINITY, 0.0, 0, 0.0);
-        if (i == 2) h_setup(0, 0, 0.0, 1.0, 1, 0.5);
-        if (i == 3) h_setup(0, 0, 0.0, 0.0, 1, NAN);
-        end_sequence();
-    }
-}
-
-/* FMU states: every mutation of a serialized state, every byte changed once. */
-static void battery_states(void) {
-    int m, st;
-    size_t i, n;
-    if (!M.can_get_set) return;
-    for (st = 0; st < 5; st++) {
-        if (!bring_up(0, BATTERY_STATES[st])) continue;
-        if (!h_get_state(0, 0, 0)) {
-            end_sequence();
-            continue;
-        }
-        if (g_slot[0].state != ST_ERR) h_do_step(0, 0.0, 1e-3, 0, 0);
-        h_set_state(0, 0, 0);
-        h_get_state(0, 0, 0); /* overwrite */
-        if (M.can_serialize && h_serialize(0, 0, 0, 0)) {
-            for (m = 0; m <= 12; m++) {
-                h_deserialize(0, 0, m, 3, 0x40, (const uint8_t *)"garbage bytes", 13);
-                if (g_slot[0].state == ST_ERR) h_set_state(0, 0, 0);
-                for (i = 1; i < NSTATES; i++)
-                    if (g_state[i].used) {
-                        if (!g_state[i].tainted) h_set_state(0, (int)i, 0);
-                        if (g_slot[0].live) h_free_state(0, (int)i, 0);
-                    }
-                if (!g_slot[0].live) break;
-            }
-            for (i = 0; g_slot[0].live && i < 2; i++) {
-                h_serialize(0, 0, 1, -1 - (int)i);
-                h_serialize(0, 0, 1, 7);
-                h_serialize(0, 0, 1, 1 << 20); /* pythonfmu copied this much out of a 100-byte state */
-                h_serialize(0, 0, 1, TINY + 8);
-                h_serialize(0, 0, 1, BAD_STATE);
-                h_serialize(0, 0, 1, BAD_STATE + 1);
-                h_ser_size(0, 0, 2, NULL);
-                h_ser_size(0, 0, 3, NULL);
-                h_get_state(0, 1, 2);
-                h_set_state(0, 0, 0);
-            }
-        }
-        end_sequence();
-    }
-    /* every byte of a serialized state changed, and every truncation */
-    if (!M.can_serialize || !bring_up(0, ST_SC) || !h_get_state(0, 0, 0) || !h_serialize(0, 0, 0, 0)) {
-        end_sequence();
-        return;
-    }
-    n = g_blob[0].n;
-    for (i = 0; i < n && g_slot[0].live; i++) {
-        h_deserialize(0, 0, 2, (unsigned)i, 0x01, NULL, 0);
-        h_deserialize(0, 0, 1, (unsigned)i, 0, NULL, 0);
-        for (st = 1; st < NSTATES; st++)
-            if (g_state[st].used) h_free_state(0, st, 0);
+void battery_blobs(void) {
+    int m;
+    size_t i;
+    for (m = 0; m <= 12; m++) {
+        h_deserialize(0, 0, m, 3, 0x40, (const uint8_t *)"garbage bytes", 13);
         if (g_slot[0].state == ST_ERR) h_set_state(0, 0, 0);
+        for (i = 1; i < NSTATES; i++)
+            if (g_state[i].used) {
+                if (!g_state[i].tainted) h_set_state(0, (int)i, 0);
+                if (g_slot[0].live) h_free_state(0, (int)i, 0);
+            }
+        if (!g_slot[0].live) break;
     }
-    end_sequence();
+    for (i = 0; g_slot[0].live && i < 2; i++) {
+        h_serialize(0, 0, 1, -1 - (int)i);
+        h_serialize(0, 0, 1, 7);
+        h_serialize(0, 0, 1, 1 << 20); /* pythonfmu copied this much out of a 100-byte state */
+        h_serialize(0, 0, 1, TINY + 8);
+        h_serialize(0, 0, 1, BAD_STATE);
+        h_serialize(0, 0, 1, BAD_STATE + 1);
+        h_ser_size(0, 0, 2, NULL);
+        h_ser_size(0, 0, 3, NULL);
+        h_get_state(0, 1, 2);
+        h_set_state(0, 0, 0);
+    }
 }
 
 /* Several instances side by side, a state of one used with another, frees in every order. */
-static void battery_instances(void) {
+void battery_instances(void) {
     int k;
     for (k = 0; k < NSLOTS; k++) bring_up(k, ST_SC);
     h_get_state(0, 0, 0);
@@ -1029,29 +929,3 @@ static void battery_instances(void) {
     end_sequence();
 }
 
-void engine_battery(void) {
-    host_trace_reset();
-    battery_calls_in_states();
-    battery_values();
-    battery_steps();
-    battery_states();
-    battery_instances();
-}
-
-/* ================================================================ leak per instantiate/free cycle */
-/* The soak's cycle: instantiate, setupExperiment, initialize, 10 doSteps, getReal, terminate, free. */
-static void one_cycle(void) {
-    int i;
-    fmi2ValueReference vr[64];
-    size_t n = 0;
-    if (!bring_up(0, ST_SC)) host_die("cycle: initialization failed");
-    for (i = 0; i < 10; i++) h_do_step(0, i * 1e-3, 1e-3, 0, 0);
-    for (i = 0; i < M.n_by_type[T_REAL] && n < MAXN; i++) vr[n++] = M.vars[M.by_type[T_REAL][i]].vr;
-    if (n) h_get(0, T_REAL, n, vr, 0, 0);
-    h_simple(0, F_TERMINATE);
-    end_sequence();
-}
-
-double engine_cycles(int warmup, int cycles, double *rss_per_cycle) {
-    return host_cycles(one_cycle, warmup, cycles, rss_per_cycle);
-}

@@ -277,6 +277,10 @@ typedef struct {
     int vr_time;           /* pick_vr can pick the independent variable */
     void (*unpredictable)(int k); /* after an accepted tainted state: checks and frees the instance;
                                    * NULL: the instance is freed before the state is applied */
+    int battery_calls;     /* battery_call(f) for f < battery_calls */
+    int bool_values;       /* the battery sets Booleans to the first bool_values of their values */
+    int setup_cases;       /* the bad arguments of h_setup the battery tries */
+    int cycle_state;       /* the leak cycle gets an FMU state and leaves it to the FMU's free instance */
 } Rules;
 
 extern Rules R;
@@ -301,7 +305,14 @@ int h_setup(int k, int tol_def, double tol, double start, int stop_def, double s
 int h_do_step(int k, double t, double h, int no_prior, int null_mode);
 void h_bad(int which, int fn);
 void h_version(void);
+int h_instantiate_default(int k, int logging); /* a co-simulation instance, valid arguments */
+int h_init(int k, int tol_def, double tol, double start, int stop_def, double stop); /* to initializationMode */
+int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel); /* hostile value sel (v: NULL) */
+int h_get_n(int k, int type, size_t n, const uint32_t *vrs);
 int engine_op(Reader *r, unsigned op, int k); /* the engine's own ops (0: not one) */
+void battery_call(int f, int si, const uint32_t vr[2]); /* call f in battery_state(si) (vr: of type f % 4) */
+void battery_blobs(void);     /* every mutation of the serialized state in blob 0 of state 0 */
+void battery_instances(void); /* several instances, instantiate variants, NULL and foreign instances */
 void end_sequence(void);                       /* frees everything, checks the accounting */
 
 /* ---------------------------------------------------------------- the calls the host makes itself */
@@ -324,6 +335,10 @@ void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known
 void host_check_read(const Slot *s, int type, size_t n, const uint32_t *vrs, const Known *got, const char *what,
                      void (*extra)(const Slot *s, const EVar *v, int idx, const Known *got, const char *what));
 void host_drop_states(int free_odd_only); /* the end of a sequence: states, instances and blobs */
+
+/* ---------------------------------------------------------------- the battery (fmi_battery.c) */
+int battery_state(int si);  /* instantiated, initializationMode, stepping, terminated, error (si 0-4) */
+int bring_up(int k, int to); /* a new instance in oracle state `to` (0: it did not get there) */
 
 /* ---------------------------------------------------------------- the decoder */
 /* the ops both versions decode alike; an engine lists its ops by these numbers (its own from OP_OWN) */
