@@ -116,7 +116,7 @@ def build_tools(out: Path, coverage: bool = False, fmi_version: int = 2) -> dict
     common = [cc, "-std=c99", "-Wall", "-Wextra", "-Wno-unused-parameter", f"-I{inc}", f"-I{HERE}",
               f"-I{HASH_DIR}"]
     # the engine of the FMI version (its API table and oracle) over the host both versions share
-    engine = [str(HERE / f"{v}_engine.c"), *(str(HERE / f) for f in HOST_SOURCES)]
+    engine = [str(HERE / f"{v}_engine.c"), str(HERE / f"{v}_battery.c"), *(str(HERE / f) for f in HOST_SOURCES)]
     tools = {"harness": out / f"{v}_harness"}
     # libstdc++ loaded at start-up: ASan's __cxa_throw interceptor must find it before pythonfmu's C++
     # library (dlopen'ed later) throws

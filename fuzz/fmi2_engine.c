@@ -16,7 +16,7 @@
  * prints what happened and aborts, which the sanitizers and libFuzzer report like a crash.
  */
 #define _GNU_SOURCE
-#include "fmi_host.h"
+#include "fmi2_engine.h"
 
 #include <dlfcn.h>
 #include <float.h>
@@ -26,7 +26,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi2Functions.h"
 
 const char engine_tag[] = "fmi2";
 
@@ -134,9 +133,6 @@ int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {
 }
 
 /* ================================================================ oracle state */
-enum { ST_SC = 4, ST_SF = 8 }; /* stepComplete, stepFailed (the others: fmi_host.h) */
-#define ST_LIVE (ST_INST | ST_INIT | ST_SC | ST_SF | ST_TERM | ST_ERR)
-
 const char *st_name(int s) {
     switch (s) {
     case ST_INST: return "instantiated";
@@ -163,12 +159,6 @@ static int may_set(const EVar *v, int state) {
 }
 
 /* ================================================================ the oracle */
-enum {
-    F_SETUP = F_HOST_N, F_ENTER, F_GET_R, F_GET_I, F_GET_B, F_GET_S, F_SET_R, F_SET_I, F_SET_B, F_SET_S,
-    F_DIR_DER, F_SET_IN_DER, F_GET_OUT_DER, F_CANCEL, F_STATUS, F_STATUS_R, F_STATUS_I, F_STATUS_B, F_STATUS_S,
-    F_N
-};
-
 #define GETTABLE (ST_INIT | ST_SC | ST_SF | ST_TERM | ST_ERR)
 #define SETTABLE (ST_INST | ST_INIT | ST_SC)
 #define STATUS_STATES (ST_SC | ST_SF | ST_TERM)
@@ -360,8 +350,8 @@ static fmi2CallbackFunctions make_callbacks(Slot *s, int mode) {
 /* mode bits of name/guid/resources/callbacks:  guid_mode 0 right, 1 wrong, 2 NULL, 3 empty;
  * name_mode 0 normal, 1 NULL, 2 empty, 3 long; res_mode 0 right, 1 NULL, 2 a file that is not a
  * directory URI; cb_mode 0 full, 1 no logger, 2 no memory functions, 3 NULL struct; type 0 ME, 1 CS */
-static int h_instantiate(int k, int name_mode, int type, int guid_mode, int res_mode, int cb_mode,
-                         int visible, int logging) {
+int h_instantiate(int k, int name_mode, int type, int guid_mode, int res_mode, int cb_mode,
+                  int visible, int logging) {
     Slot *s = &g_slot[k];
     char name[4200];
     const char *guid, *res;
@@ -457,7 +447,7 @@ int h_simple(int k, int f) {
     return 1;
 }
 
-static fmi2Boolean bool_value(unsigned sel) {
+fmi2Boolean bool_value(unsigned sel) {
     static const fmi2Boolean b[] = {fmi2False, fmi2True, fmi2True, fmi2False, 2, -1, 255};
     return b[sel % 7];
 }
@@ -475,8 +465,8 @@ static void as_known(int type, size_t n, const void *values, Known *out) {
 }
 
 /* vrs: value references; values: array of the type's C type (or NULL); null_vr / null_val: pass NULL */
-static int h_set(int k, int type, size_t n, const fmi2ValueReference *vrs, const void *values, int null_vr,
-                 int null_val) {
+int h_set(int k, int type, size_t n, const fmi2ValueReference *vrs, const void *values, int null_vr,
+          int null_val) {
     Slot *s = &g_slot[k];
     static const int fns[4] = {F_SET_R, F_SET_I, F_SET_B, F_SET_S};
     int expect_error = 0, ok, bad_utf8 = 0, r;
@@ -521,7 +511,7 @@ static int h_set(int k, int type, size_t n, const fmi2ValueReference *vrs, const
     return ok;
 }
 
-static int h_get(int k, int type, size_t n, const fmi2ValueReference *vrs, int null_vr, int null_val) {
+int h_get(int k, int type, size_t n, const fmi2ValueReference *vrs, int null_vr, int null_val) {
     Slot *s = &g_slot[k];
     static const int fns[4] = {F_GET_R, F_GET_I, F_GET_B, F_GET_S};
     fmi2Real rv[MAXN];
@@ -572,7 +562,7 @@ int h_do_step(int k, double t, double h, int no_prior, int null_mode) {
     return ok;
 }
 
-static int h_status(int k, int which, int kind, int null_val) {
+int h_status(int k, int which, int kind, int null_val) {
     Slot *s = &g_slot[k];
     fmi2Status sv = fmi2OK;
     fmi2Real rv = 0;
@@ -598,8 +588,8 @@ static int h_status(int k, int which, int kind, int null_val) {
 }
 
 /* which: 0 directional derivative, 1 input derivatives, 2 output derivatives */
-static int h_derivatives(int k, int which, size_t n, const fmi2ValueReference *vrs, fmi2Integer order,
-                         double value, int null_arr) {
+int h_derivatives(int k, int which, size_t n, const fmi2ValueReference *vrs, fmi2Integer order,
+                  double value, int null_arr) {
     static const int fns[3] = {F_DIR_DER, F_SET_IN_DER, F_GET_OUT_DER};
     Slot *s = &g_slot[k];
     fmi2Real dv[MAXN], out[MAXN];
@@ -788,144 +778,5 @@ int engine_op(Reader *r, unsigned op, int k) {
         return 1;
     default: return 0;
     }
-}
-
-/* ================================================================ the battery (fmi_battery.c) */
-int h_instantiate_default(int k, int logging) {
-    return h_instantiate(k, 0, fmi2CoSimulation, 0, 0, 0, 0, logging);
-}
-
-int h_init(int k, int tol_def, double tol, double start, int stop_def, double stop) {
-    return h_setup(k, tol_def, tol, start, stop_def, stop) && h_simple(k, F_ENTER);
-}
-
-int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
-    static const uint8_t zero[8] = {0};
-    fmi2Real x = host_real_value(sel, v, zero);
-    fmi2Integer iv = host_int_value(sel, v, zero);
-    fmi2Boolean bv = bool_value(sel);
-    fmi2String sv = host_string_value(sel, v);
-    return h_set(k, type, 1, &vr, type == T_REAL ? (const void *)&x : type == T_INTEGER ? (const void *)&iv
-                                 : type == T_BOOLEAN ? (const void *)&bv : (const void *)&sv, 0, 0);
-}
-
-int h_get_n(int k, int type, size_t n, const uint32_t *vrs) { return h_get(k, type, n, vrs, 0, 0); }
-
-static void initialize(int k) {
-    if (h_init(k, 0, 0.0, 0.0, 0, 0.0) && h_simple(k, F_EXIT)) h_do_step(k, 0.0, 1e-3, 0, 0);
-}
-
-void battery_call(int f, int si, const uint32_t *vr) {
-    fmi2Real x[2] = {1.0, 2.0};
-    fmi2Integer iv[1] = {1};
-    fmi2Boolean bv[1] = {fmi2True};
-    fmi2String sv[1] = {"s"};
-    (void)si;
-    switch (f) {
-    case 0: h_setup(0, 1, 1e-6, 0.0, 1, 1.0); break;
-    case 1: h_simple(0, F_ENTER); break;
-    case 2: h_simple(0, F_EXIT); break;
-    case 3: h_simple(0, F_TERMINATE); break;
-    case 4: h_simple(0, F_RESET); break;
-    case 5: case 6: case 7: case 8: h_get(0, f - 5, 2, vr, 0, 0); break;
-    case 9: h_set(0, T_REAL, 2, vr, x, 0, 0); break;
-    case 10: h_set(0, T_INTEGER, 1, vr, iv, 0, 0); break;
-    case 11: h_set(0, T_BOOLEAN, 1, vr, bv, 0, 0); break;
-    case 12: h_set(0, T_STRING, 1, vr, sv, 0, 0); break;
-    case 13: h_get_state(0, 0, 0); h_set_state(0, 0, 0); h_free_state(0, 0, 0); break;
-    case 14: h_get_state(0, 0, 0); h_serialize(0, 0, 0, 0); h_deserialize(0, 0, 0, 0, 0, NULL, 0); break;
-    case 15: h_do_step(0, 0.0, 1e-3, 0, 0); break;
-    case 16: h_simple(0, F_CANCEL); break;
-    case 17: case 18: case 19: case 20: case 21:
-        h_status(0, f - 17, fmi2LastSuccessfulTime, 0);
-        h_status(0, f - 17, fmi2Terminated, 0);
-        h_status(0, f - 17, fmi2DoStepStatus, f == 21);
-        break;
-    case 22: h_derivatives(0, 0, 1, vr, 1, 1.0, 0); break;
-    case 23: h_derivatives(0, 1, 1, vr, 1, 1.0, 0); break;
-    case 24: h_derivatives(0, 2, 1, vr, 1, 0.0, 0); break;
-    case 25: h_debug(0, 1, 1); h_debug(0, 0, 2); break;
-    case 26: h_get(0, T_REAL, 1, vr, 1, 0); h_set(0, T_REAL, 1, vr, x, 0, 1); break;
-    case 27: h_get_state(0, 0, 1); h_set_state(0, 0, 1); h_free_state(0, 0, 1); break;
-    case 28: h_free_state(0, 0, 2); h_set_state(0, 1, 2); h_free_state(0, 1, 3); break;
-    default: h_version(); break;
-    }
-}
-
-void battery_blobs(void) {
-    int m;
-    size_t i;
-    for (m = 0; m <= 12; m++) {
-        h_deserialize(0, 0, m, 3, 0x40, (const uint8_t *)"garbage bytes", 13);
-        if (g_slot[0].state == ST_ERR) h_set_state(0, 0, 0);
-        for (i = 1; i < NSTATES; i++)
-            if (g_state[i].used) {
-                if (!g_state[i].tainted) h_set_state(0, (int)i, 0);
-                if (g_slot[0].live) h_free_state(0, (int)i, 0);
-            }
-        if (!g_slot[0].live) break;
-    }
-    for (i = 0; g_slot[0].live && i < 2; i++) {
-        h_serialize(0, 0, 1, -1 - (int)i);
-        h_serialize(0, 0, 1, 7);
-        h_serialize(0, 0, 1, 1 << 20); /* pythonfmu copied this much out of a 100-byte state */
-        h_serialize(0, 0, 1, TINY + 8);
-        h_serialize(0, 0, 1, BAD_STATE);
-        h_serialize(0, 0, 1, BAD_STATE + 1);
-        h_ser_size(0, 0, 2, NULL);
-        h_ser_size(0, 0, 3, NULL);
-        h_get_state(0, 1, 2);
-        h_set_state(0, 0, 0);
-    }
-}
-
-/* Several instances side by side, a state of one used with another, frees in every order. */
-void battery_instances(void) {
-    int k;
-    for (k = 0; k < NSLOTS; k++) bring_up(k, ST_SC);
-    h_get_state(0, 0, 0);
-    h_get_state(1, 1, 0);
-    h_free_instance(1); /* with a state held: the FMU frees it */
-    h_do_step(0, 0.0, 1e-3, 0, 0);
-    h_do_step(2, 0.0, 1e-3, 0, 0);
-    h_free_instance(0);
-    bring_up(0, ST_INIT);
-    h_free_instance(2);
-    end_sequence();
-    /* a state overwritten by another instance becomes that instance's: it outlives its first owner */
-    bring_up(0, ST_SC);
-    bring_up(2, ST_SC);
-    h_get_state(0, 0, 0);
-    h_get_state(2, 0, 0);
-    h_free_instance(0);
-    h_set_state(2, 0, 0);
-    h_do_step(2, g_slot[2].t_next, 1e-3, 0, 0);
-    end_sequence();
-    /* instantiate variants */
-    for (k = 1; k <= 4; k++) {
-        if (h_instantiate(0, k, fmi2CoSimulation, 0, 0, 0, 0, 0)) initialize(0);
-        h_free_instance(0);
-    }
-    for (k = 1; k <= 3; k++) { /* no, an odd or a non-UTF-8 resource location */
-        if (h_instantiate(0, 0, fmi2CoSimulation, 0, k, 0, 0, 0)) initialize(0);
-        h_free_instance(0);
-    }
-    h_instantiate(0, 0, fmi2ModelExchange, 0, 0, 0, 0, 0);
-    for (k = 1; k <= 3; k++) h_instantiate(0, 0, fmi2CoSimulation, k, 0, 0, 0, 0);
-    for (k = 1; k <= 3; k++) {
-        if (h_instantiate(0, 0, fmi2CoSimulation, 0, 0, k, 1, 1)) {
-            h_setup(0, 0, 0.0, 0.0, 0, 0.0);
-            h_simple(0, F_ENTER);
-            h_simple(0, F_EXIT);
-            h_do_step(0, 0.0, 1e-3, 0, 0);
-            h_do_step(0, 0.0, -1.0, 0, 0); /* an error with no logger / no memory functions */
-        }
-        h_free_instance(0);
-    }
-    end_sequence();
-    for (k = 0; k < 8; k++) h_bad(k % 3, k);
-    for (k = 0; k < 24; k++) h_bad(k % 3, k / 3);
-    h_version();
-    end_sequence();
 }
 

@@ -23,7 +23,7 @@
  * last calls and aborts, which the sanitizers and libFuzzer report like a crash.
  */
 #define _GNU_SOURCE
-#include "fmi_host.h"
+#include "fmi3_engine.h"
 
 #include <dlfcn.h>
 #include <float.h>
@@ -33,7 +33,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi3FunctionTypes.h"
 
 const char engine_tag[] = "fmi3";
 
@@ -65,7 +64,6 @@ static struct { FMI3_FUNCTIONS(MEMBER) } A;
 
 /* ================================================================ loading */
 /* the four types the engine sets and reads back (T_*), then the other FMI 3.0 types, called as "other" */
-enum { VT_F32 = T_MAIN, VT_I8, VT_U8, VT_I16, VT_U16, VT_U32, VT_I64, VT_U64, VT_BIN, VT_CLOCK, VT_N };
 static const char *const TYPE_NAMES[VT_N] = {"Float64", "Int32",  "Boolean", "String", "Float32",
                                              "Int8",    "UInt8",  "Int16",   "UInt16", "UInt32",
                                              "Int64",   "UInt64", "Binary",  "Clock"};
@@ -112,9 +110,6 @@ int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {
 }
 
 /* ================================================================ oracle state */
-enum { ST_EVENT = 4, ST_STEP = 8 }; /* eventMode, stepMode (the others: fmi_host.h) */
-#define ST_LIVE (ST_INST | ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR)
-
 const char *st_name(int s) {
     switch (s) {
     case ST_INST: return "instantiated";
@@ -158,12 +153,6 @@ static void host_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3Stri
 }
 
 /* ================================================================ the oracle */
-enum {
-    F_ENTER_INIT = F_HOST_N, F_ENTER_EVENT, F_ENTER_STEP, F_UPDATE_DISCRETE, F_EVALUATE_DISCRETE, F_ENTER_CONF,
-    F_EXIT_CONF, F_GET, F_SET, F_GET_OTHER, F_SET_OTHER, F_DIR_DER, F_ADJ_DER, F_OUT_DER, F_DEPENDENCIES,
-    F_CLOCKS, F_ME, F_SE, F_N
-};
-
 #define GETTABLE (ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR)
 #define SETTABLE (ST_INST | ST_INIT | ST_EVENT | ST_STEP)
 static struct {
@@ -299,8 +288,8 @@ static void state_rules(void) {
 /* name_mode 0 normal, 1 NULL, 2 empty, 3 long, 4 not UTF-8; token_mode 0 right, 1 wrong, 2 NULL, 3 empty;
  * res_mode 0 right, 1 NULL, 2 a file, 3 not UTF-8; cb_mode 0 logger, 1 none; kind 0 CS, 1 ME, 2 SE;
  * n_required: requiredIntermediateVariables (with no intermediateUpdate callback) */
-static int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, int cb_mode, int event_mode,
-                         int early_return, int n_required, int visible, int logging) {
+int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, int cb_mode, int event_mode,
+                  int early_return, int n_required, int visible, int logging) {
     Slot *s = &g_slot[k];
     char name[4200];
     const char *token, *res;
@@ -419,7 +408,7 @@ int h_simple(int k, int f) {
     return 1;
 }
 
-static int h_update_discrete(int k, int null_arg) {
+int h_update_discrete(int k, int null_arg) {
     Slot *s = &g_slot[k];
     bool b[5] = {false, false, false, false, false};
     double next = 0.0;
@@ -454,8 +443,8 @@ static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, 
 }
 
 /* the main types: vrs, values (array of the type's C type), nvalues_delta: nValues - nValueReferences */
-static int h_set(int k, int type, size_t n, const fmi3ValueReference *vrs, const void *values, int null_vr,
-                 int null_val, int nvalues_delta) {
+int h_set(int k, int type, size_t n, const fmi3ValueReference *vrs, const void *values, int null_vr,
+          int null_val, int nvalues_delta) {
     Slot *s = &g_slot[k];
     static const char *const names[T_MAIN] = {"fmi3SetFloat64", "fmi3SetInt32", "fmi3SetBoolean", "fmi3SetString"};
     int expect_error = 0, ok, bad_utf8 = 0;
@@ -503,8 +492,8 @@ static int h_set(int k, int type, size_t n, const fmi3ValueReference *vrs, const
     return ok;
 }
 
-static int h_get(int k, int type, size_t n, const fmi3ValueReference *vrs, int null_vr, int null_val,
-                 int nvalues_delta) {
+int h_get(int k, int type, size_t n, const fmi3ValueReference *vrs, int null_vr, int null_val,
+          int nvalues_delta) {
     Slot *s = &g_slot[k];
     static const char *const names[T_MAIN] = {"fmi3GetFloat64", "fmi3GetInt32", "fmi3GetBoolean", "fmi3GetString"};
     double rv[MAXN + 2];
@@ -542,7 +531,7 @@ static int h_get(int k, int type, size_t n, const fmi3ValueReference *vrs, int n
 
 /* The other FMI 3.0 types (Float32 ... UInt64, Binary, Clock): every value reference must be one of a
  * variable of that type, else fmi3Error.  set: 1 setter, 0 getter. */
-static int h_other(int k, int type, int set, size_t n, const fmi3ValueReference *vrs, int null_arr) {
+int h_other(int k, int type, int set, size_t n, const fmi3ValueReference *vrs, int null_arr) {
     Slot *s = &g_slot[k];
     uint64_t buf[MAXN];
     size_t sizes[MAXN];
@@ -639,8 +628,8 @@ int h_do_step(int k, double t, double h, int no_prior, int null_mode) {
 }
 
 /* which: 0 directional, 1 adjoint, 2 output derivatives */
-static int h_derivatives(int k, int which, size_t n, const fmi3ValueReference *vrs, int32_t order, double value,
-                         int null_arr, int count_delta) {
+int h_derivatives(int k, int which, size_t n, const fmi3ValueReference *vrs, int32_t order, double value,
+                  int null_arr, int count_delta) {
     static const int fns[3] = {F_DIR_DER, F_ADJ_DER, F_OUT_DER};
     Slot *s = &g_slot[k];
     fmi3ValueReference unknowns[MAXN], knowns[MAXN];
@@ -677,7 +666,7 @@ static int h_derivatives(int k, int which, size_t n, const fmi3ValueReference *v
 
 /* The functions of interfaces and capabilities the FMU does not declare (and the dependency queries):
  * fmi3Error, whatever the arguments */
-static void h_unsupported(int k, int which) {
+void h_unsupported(int k, int which) {
     Slot *s = &g_slot[k];
     fmi3ValueReference vr = M.nvars ? M.vars[0].vr : 0;
     size_t nd = 0, idx[2] = {0, 0};
@@ -872,170 +861,4 @@ int engine_op(Reader *r, unsigned op, int k) {
 }
 
 void engine_run(const uint8_t *data, size_t size, int max_ops) { host_run(data, size, max_ops); }
-
-/* ================================================================ the battery (fmi_battery.c) */
-int h_instantiate_default(int k, int logging) { return h_instantiate(k, 0, 0, 0, 0, 0, 0, 0, 0, 0, logging); }
-
-int h_init(int k, int tol_def, double tol, double start, int stop_def, double stop) {
-    return h_setup(k, tol_def, tol, start, stop_def, stop);
-}
-
-int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
-    static const uint8_t zero[8] = {0};
-    double x = host_real_value(sel, v, zero);
-    int32_t iv = host_int_value(sel, v, zero);
-    bool bv = (sel & 1) != 0;
-    fmi3String sv = host_string_value(sel, v);
-    return h_set(k, type, 1, &vr, type == T_REAL ? (const void *)&x : type == T_INTEGER ? (const void *)&iv
-                                 : type == T_BOOLEAN ? (const void *)&bv : (const void *)&sv, 0, 0, 0);
-}
-
-int h_get_n(int k, int type, size_t n, const uint32_t *vrs) { return h_get(k, type, n, vrs, 0, 0, 0); }
-
-void battery_call(int f, int si, const uint32_t *vr) {
-    double x[2] = {1.0, 2.0};
-    int32_t iv[1] = {1};
-    bool bv[1] = {true};
-    fmi3String sv[1] = {"s"};
-    switch (f) {
-    case 0: h_setup(0, 1, 1e-6, 0.0, 1, 1.0); break;
-    case 1: h_simple(0, F_EXIT); break;
-    case 2: h_simple(0, F_TERMINATE); break;
-    case 3: h_simple(0, F_RESET); break;
-    case 4: case 5: case 6: case 7: h_get(0, f - 4, 2, vr, 0, 0, 0); break;
-    case 8: h_set(0, T_REAL, 2, vr, x, 0, 0, 0); break;
-    case 9: h_set(0, T_INTEGER, 1, vr, iv, 0, 0, 0); break;
-    case 10: h_set(0, T_BOOLEAN, 1, vr, bv, 0, 0, 0); break;
-    case 11: h_set(0, T_STRING, 1, vr, sv, 0, 0, 0); break;
-    case 12: h_get_state(0, 0, 0); h_set_state(0, 0, 0); h_free_state(0, 0, 0); break;
-    case 13: h_get_state(0, 0, 0); h_serialize(0, 0, 0, 0); h_deserialize(0, 0, 0, 0, 0, NULL, 0); break;
-    case 14: h_do_step(0, 0.0, 1e-3, 0, 0); break;
-    case 15: h_do_step(0, 0.0, 1e-3, 1, 1 + (int)(si % 4)); break;
-    case 16: h_simple(0, F_ENTER_EVENT); break;
-    case 17: h_simple(0, F_ENTER_STEP); break;
-    case 18: h_update_discrete(0, 0); break;
-    case 19: h_simple(0, F_EVALUATE_DISCRETE); break;
-    case 20: h_simple(0, F_ENTER_CONF); break;
-    case 21: h_simple(0, F_EXIT_CONF); break;
-    case 22: h_derivatives(0, 0, 2, vr, 1, 1.0, 0, 0); break;
-    case 23: h_derivatives(0, 1, 2, vr, 1, 1.0, 0, 0); break;
-    case 24: h_derivatives(0, 2, 1, vr, 1, 0.0, 0, 0); break;
-    case 25: h_debug(0, 1, 1); h_debug(0, 0, 2); break;
-    case 26: h_get(0, T_REAL, 1, vr, 1, 0, 0); h_set(0, T_REAL, 1, vr, x, 0, 1, 0); break;
-    case 27: h_get(0, T_REAL, 1, vr, 0, 0, 1); h_set(0, T_REAL, 2, vr, x, 0, 0, -1); break;
-    case 28: h_get_state(0, 0, 1); h_set_state(0, 0, 1); h_free_state(0, 0, 1); break;
-    case 29: h_free_state(0, 0, 2); h_set_state(0, 1, 2); h_free_state(0, 1, 3); break;
-    case 30: h_debug(0, 1, 3); break;
-    case 31: h_debug(0, 1, 4); break;
-    case 32: h_other(0, VT_F32 + si, 0, 1, vr, 0); h_other(0, VT_U64 - si, 1, 1, vr, 0); break;
-    case 33: h_other(0, VT_BIN, si & 1, 1, vr, 0); h_other(0, VT_CLOCK, 1, 1, vr, 0); break;
-    case 34: h_other(0, VT_I8 + si, 1, 1, vr, 1); break;
-    case 35: case 36: case 37: {
-        int w;
-        for (w = (f - 35) * 8; w < (f - 34) * 8; w++) {
-            if (!g_slot[0].live) break;
-            h_unsupported(0, w);
-            if (g_slot[0].state == ST_ERR && battery_state(si) != ST_ERR) bring_up(0, battery_state(si));
-        }
-        break;
-    }
-    case 38: h_derivatives(0, 0, 2, vr, 1, 1.0, 1, 0); h_derivatives(0, 0, 2, vr, 1, NAN, 0, 1); break;
-    default: h_version(); break;
-    }
-}
-
-void battery_blobs(void) {
-    int m;
-    size_t i;
-    for (m = 0; m <= 13; m++) {
-        unsigned arg;
-        for (arg = 0; arg < (m == 13 || m == 5 ? 4u : 1u); arg++) {
-            if (!g_slot[0].live && (!bring_up(0, ST_STEP) || !h_get_state(0, 0, 0))) break;
-            h_deserialize(0, 0, m, m == 5 ? 1u << arg : 3 + arg, m == 5 ? 0x00 : 0x40,
-                          (const uint8_t *)"garbage bytes", 13);
-            if (g_slot[0].live && g_slot[0].state == ST_ERR && g_state[0].used) h_set_state(0, 0, 0);
-            for (i = 1; i < NSTATES; i++)
-                if (g_state[i].used && g_slot[0].live) {
-                    h_set_state(0, (int)i, 0);
-                    if (g_slot[0].live) h_free_state(0, (int)i, 0);
-                }
-        }
-        if (!g_slot[0].live) bring_up(0, ST_STEP), h_get_state(0, 0, 0);
-    }
-    for (i = 0; g_slot[0].live && i < 2; i++) {
-        h_serialize(0, 0, 1, -1 - (int)i);
-        h_serialize(0, 0, 1, 7);
-        h_serialize(0, 0, 1, 1 << 20);
-        h_serialize(0, 0, 1, TINY + 8);
-        h_serialize(0, 0, 1, BAD_STATE);
-        h_serialize(0, 0, 1, BAD_STATE + 1);
-        h_serialize(0, 0, 1, NULL_BUF);
-        h_ser_size(0, 0, 1, NULL);
-        h_ser_size(0, 0, 2, NULL);
-        h_ser_size(0, 0, 3, NULL);
-        h_get_state(0, 1, 2);
-        if (g_state[0].used) h_set_state(0, 0, 0);
-    }
-}
-
-/* Several instances side by side, a state of one used with another, frees in every order. */
-void battery_instances(void) {
-    int k;
-    for (k = 0; k < NSLOTS; k++) bring_up(k, ST_STEP);
-    h_get_state(0, 0, 0);
-    h_get_state(1, 1, 0);
-    h_free_instance(1); /* with a state held: the FMU frees it */
-    h_do_step(0, 0.0, 1e-3, 0, 0);
-    h_do_step(2, 0.0, 1e-3, 0, 0);
-    h_free_instance(0);
-    bring_up(0, ST_INIT);
-    h_free_instance(2);
-    end_sequence();
-    /* a state overwritten by another instance becomes that instance's: it outlives its first owner */
-    bring_up(0, ST_STEP);
-    bring_up(2, ST_STEP);
-    h_get_state(0, 0, 0);
-    h_get_state(2, 0, 0);
-    h_free_instance(0);
-    h_set_state(2, 0, 0);
-    h_do_step(2, 0.0, 1e-3, 0, 0);
-    end_sequence();
-    /* a state of one instance set into another */
-    bring_up(0, ST_STEP);
-    bring_up(1, ST_INST);
-    h_do_step(0, 0.0, 1e-3, 0, 0);
-    h_get_state(0, 2, 0);
-    h_set_state(1, 2, 0);
-    h_do_step(1, 1e-3, 1e-3, 0, 0);
-    end_sequence();
-    /* instantiate variants */
-    for (k = 1; k <= 4; k++) {
-        if (h_instantiate(0, k, 0, 0, 0, 0, 0, 0, 0, 0, 0) && h_setup(0, 0, 0.0, 0.0, 0, 0.0)) h_simple(0, F_EXIT);
-        h_free_instance(0);
-    }
-    for (k = 1; k <= 3; k++) { /* no, a file as, or a non-UTF-8 resource path */
-        if (h_instantiate(0, 0, 0, 0, k, 0, 0, 0, 0, 0, 0) && h_setup(0, 0, 0.0, 0.0, 0, 0.0)) h_simple(0, F_EXIT);
-        h_free_instance(0);
-    }
-    for (k = 1; k <= 3; k++) h_instantiate(0, 0, 0, k, 0, 0, 0, 0, 0, 0, 0);
-    h_instantiate(0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0); /* model exchange */
-    h_instantiate(0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0); /* scheduled execution */
-    h_instantiate(0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0); /* eventModeUsed */
-    h_instantiate(0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0); /* earlyReturnAllowed */
-    if (g_slot[0].live) bring_up(0, ST_STEP), h_do_step(0, 0.0, 1e-3, 0, 0);
-    h_instantiate(0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0); /* requiredIntermediateVariables, no callback */
-    h_free_instance(0);
-    if (h_instantiate(0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1)) { /* no logger: errors stay silent, no crash */
-        h_setup(0, 0, 0.0, 0.0, 0, 0.0);
-        h_simple(0, F_EXIT);
-        h_do_step(0, 0.0, 1e-3, 0, 0);
-        h_do_step(0, 0.0, -1.0, 0, 0);
-        h_simple(0, F_RESET);
-    }
-    end_sequence();
-    for (k = 0; k < 9; k++) h_bad(k % 3, k);
-    for (k = 0; k < 27; k++) h_bad(k % 3, k / 3);
-    h_version();
-    end_sequence();
-}
 

@@ -1,0 +1,30 @@
+/*
+ * fmi2_engine.h - what fmi2_engine.c (the FMI 2.0 API table, oracle and calls) gives fmi2_battery.c (its
+ * cases of the battery): the oracle's states and functions, and the calls only FMI 2.0 has.
+ */
+#ifndef FMI2_ENGINE_H
+#define FMI2_ENGINE_H
+
+#include "fmi_host.h"
+#include "fmi2Functions.h"
+
+enum { ST_SC = 4, ST_SF = 8 }; /* stepComplete, stepFailed (the others: fmi_host.h) */
+#define ST_LIVE (ST_INST | ST_INIT | ST_SC | ST_SF | ST_TERM | ST_ERR)
+
+enum {
+    F_SETUP = F_HOST_N, F_ENTER, F_GET_R, F_GET_I, F_GET_B, F_GET_S, F_SET_R, F_SET_I, F_SET_B, F_SET_S,
+    F_DIR_DER, F_SET_IN_DER, F_GET_OUT_DER, F_CANCEL, F_STATUS, F_STATUS_R, F_STATUS_I, F_STATUS_B, F_STATUS_S,
+    F_N
+};
+
+int h_instantiate(int k, int name_mode, int type, int guid_mode, int res_mode, int cb_mode,
+                  int visible, int logging);
+fmi2Boolean bool_value(unsigned sel);
+int h_set(int k, int type, size_t n, const fmi2ValueReference *vrs, const void *values, int null_vr,
+          int null_val);
+int h_get(int k, int type, size_t n, const fmi2ValueReference *vrs, int null_vr, int null_val);
+int h_status(int k, int which, int kind, int null_val);
+int h_derivatives(int k, int which, size_t n, const fmi2ValueReference *vrs, fmi2Integer order,
+                  double value, int null_arr);
+
+#endif
