@@ -52,9 +52,7 @@ static struct {
 static void *g_fmu_handle;
 static char g_inner_path[2600];
 static fmi2CallbackFunctions g_cb[NSLOTS];
-static int g_any_fatal;
 static long g_alloc_live; /* blocks allocated through the host's allocateMemory and not freed */
-static int g_inst_counter;
 
 /* ================================================================ loading */
 static const char *const TYPE_NAMES[4] = {"Real", "Integer", "Boolean", "String"};
@@ -132,40 +130,11 @@ int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {
     return A.DeSerializeFMUstate(c, (const fmi2Byte *)buf, n, st);
 }
 
-/* ================================================================ oracle state */
-const char *st_name(int s) {
-    switch (s) {
-    case ST_INST: return "instantiated";
-    case ST_INIT: return "initializationMode";
-    case ST_SC: return "stepComplete";
-    case ST_SF: return "stepFailed";
-    case ST_TERM: return "terminated";
-    case ST_ERR: return "error";
-    case ST_FATAL: return "fatal";
-    default: return "?";
-    }
-}
-
-/* FMI 2.0 section 4.2.4, footnotes on fmi2SetXXX (inputs also before initialization: the project's
- * contract, docs/robustness.md) */
-static int may_set(const EVar *v, int state) {
-    if (v->variability == VA_CONSTANT) return 0;
-    switch (state) {
-    case ST_INST: return v->causality == CA_INPUT || v->initial == IN_EXACT || v->initial == IN_APPROX;
-    case ST_INIT: return v->causality == CA_INPUT || v->initial == IN_EXACT;
-    case ST_SC: return v->causality == CA_INPUT || (v->causality == CA_PARAMETER && v->variability == VA_TUNABLE);
-    default: return 0;
-    }
-}
-
 /* ================================================================ the oracle */
 #define GETTABLE (ST_INIT | ST_SC | ST_SF | ST_TERM | ST_ERR)
 #define SETTABLE (ST_INST | ST_INIT | ST_SC)
 #define STATUS_STATES (ST_SC | ST_SF | ST_TERM)
-static const struct {
-    const char *name;
-    int mask, discard_ok;
-} FN[F_N] = {
+FnInfo FN[F_N] = {
     [F_INSTANTIATE] = {"fmi2Instantiate", 0, 0},
     [F_FREE] = {"fmi2FreeInstance", ST_LIVE | ST_FATAL, 0},
     [F_DEBUG] = {"fmi2SetDebugLogging", ST_LIVE, 0},
@@ -208,52 +177,6 @@ const char *status_name(int st) {
     return st >= 0 && st <= 5 ? n[st] : "invalid";
 }
 
-void begin(Slot *s) {
-    s->msgs = 0;
-    s->worst_msg = -1;
-}
-
-/* Check one call's status against FMI 2.0 and the contract; returns 1 if it was "allowed and
- * succeeded" (OK or Warning).  expect_error: the arguments are invalid by the contract. */
-int check(Slot *s, int f, int st, int expect_error, const char *what) {
-    int allowed = (s->state & FN[f].mask) != 0;
-    host_calls++;
-    if (st >= 0 && st <= 4) host_by_status[st]++;
-    host_trace("%s -> %s [%s]", what, status_name(st), st_name(s->state));
-    if (st < fmi2OK || st > fmi2Fatal)
-        host_die("%s returned the invalid status %d (%s)", what, st, status_name(st));
-    if (st == fmi2Discard && !FN[f].discard_ok)
-        host_die("%s returned fmi2Discard, which FMI 2.0 allows only for fmi2DoStep, the setters and "
-            "fmi2GetXXXStatus", what);
-    if (!allowed && st != fmi2Error)
-        host_die("%s in state %s returned %s; a call the state machine does not allow must return fmi2Error",
-            what, st_name(s->state), status_name(st));
-    if (allowed && expect_error && st != fmi2Error && st != fmi2Fatal)
-        host_die("%s returned %s; invalid arguments must give fmi2Error", what, status_name(st));
-    if (s->cbmode != 1) { /* the host gave a logger */
-        if (st >= fmi2Discard && s->msgs == 0)
-            host_die("%s returned %s without a logged message", what, status_name(st));
-        if (st <= fmi2Warning && s->worst_msg >= fmi2Discard)
-            host_die("%s returned %s but logged a message of status %s", what, status_name(st),
-                status_name(s->worst_msg));
-    }
-    if (st == fmi2Fatal) {
-        s->state = ST_FATAL;
-        g_any_fatal = 1;
-        return 0;
-    }
-    if (st == fmi2Error) {
-        if (s->state != ST_FATAL) s->state = ST_ERR;
-        return 0;
-    }
-    if (!allowed) return 0;
-    if (st == fmi2Discard) {
-        if (f == F_DO_STEP) s->state = ST_SF;
-        return 0;
-    }
-    return 1;
-}
-
 /* The guard's FMI state word -> oracle state (0 if it is not one the guard accepts). */
 static int hgs1_state(unsigned w) {
     switch (w) {
@@ -284,6 +207,8 @@ static void state_rules(void) {
     R.battery_calls = 30;
     R.bool_values = 7;
     R.setup_cases = 4;
+    R.st4 = "stepComplete", R.st8 = "stepFailed", R.discard_state = ST_SF, R.sm_ref = "";
+    R.instance = "component", R.bad_calls = 8;
 }
 
 /* ================================================================ the calls */
@@ -354,21 +279,9 @@ int h_instantiate(int k, int name_mode, int type, int guid_mode, int res_mode, i
                   int visible, int logging) {
     Slot *s = &g_slot[k];
     char name[4200];
-    const char *guid, *res;
+    const char *guid, *res, *nm = host_new_instance(k, name_mode, cb_mode, name, sizeof name);
     int expect_null;
     fmi2Component c;
-    if (s->live) h_free_instance(k);
-    memset(s, 0, sizeof *s);
-    snprintf(s->name, sizeof s->name, "inst%d_%d", k, ++g_inst_counter);
-    snprintf(name, sizeof name, "%s", s->name);
-    if (name_mode == 4) snprintf(name, sizeof name, "%s\xff\xc0", s->name);
-    if (name_mode == 3) {
-        memset(name, 'n', sizeof name - 1);
-        name[sizeof name - 1] = '\0';
-        memcpy(name, s->name, strlen(s->name));
-        name[8] = '%';
-    }
-    s->cbmode = cb_mode;
     g_cb[k] = make_callbacks(s, cb_mode);
     guid = guid_mode == 0 ? M.id : guid_mode == 1 ? "{00000000-0000-0000-0000-000000000000}"
                                    : guid_mode == 2 ? NULL : "";
@@ -376,10 +289,7 @@ int h_instantiate(int k, int name_mode, int type, int guid_mode, int res_mode, i
         : "file:///tmp/\xff\xfe";
     expect_null = guid_mode != 0 || name_mode == 1 || name_mode == 2 || type != fmi2CoSimulation ||
                   cb_mode == 3 || (M.utf8 && (name_mode == 4 || res_mode == 1 || res_mode == 3));
-    begin(s);
-    s->state = ST_INST;
-    c = A.Instantiate(name_mode == 1 ? NULL : name_mode == 2 ? "" : name, (fmi2Type)type, guid, res,
-                      cb_mode == 3 ? NULL : &g_cb[k], visible ? fmi2True : fmi2False,
+    c = A.Instantiate(nm, (fmi2Type)type, guid, res, cb_mode == 3 ? NULL : &g_cb[k], visible ? fmi2True : fmi2False,
                       logging ? fmi2True : fmi2False);
     host_calls++;
     host_trace("fmi2Instantiate(slot %d, name %d, type %d, guid %d, res %d, cb %d) -> %p", k, name_mode, type,
@@ -387,13 +297,7 @@ int h_instantiate(int k, int name_mode, int type, int guid_mode, int res_mode, i
     if (c != NULL && expect_null) host_die("fmi2Instantiate with invalid arguments returned an instance");
     if (c == NULL && cb_mode == 0 && !expect_null && s->worst_msg < fmi2Warning)
         host_die("fmi2Instantiate returned NULL without logging a message");
-    if (c == NULL) return 0;
-    if (name_mode >= 3) s->name[0] = '\0'; /* long or odd names: the logger does not compare them */
-    s->c = c;
-    s->live = 1;
-    s->known = host_known_new(M.nvars);
-    s->t_next = 0.0;
-    return 1;
+    return host_instance_up(k, c, name_mode);
 }
 
 int h_setup(int k, int tol_def, double tol, double start, int stop_def, double stop) {
@@ -452,46 +356,18 @@ fmi2Boolean bool_value(unsigned sel) {
     return b[sel % 7];
 }
 
-/* the values of a main type as the host records them */
-static void as_known(int type, size_t n, const void *values, Known *out) {
-    size_t i;
-    memset(out, 0, n * sizeof *out);
-    for (i = 0; i < n; i++) {
-        if (type == T_REAL) out[i].r = ((const fmi2Real *)values)[i];
-        else if (type == T_INTEGER) out[i].i = ((const fmi2Integer *)values)[i];
-        else if (type == T_BOOLEAN) out[i].b = ((const fmi2Boolean *)values)[i];
-        else out[i].s = (char *)((const fmi2String *)values)[i];
-    }
-}
-
 /* vrs: value references; values: array of the type's C type (or NULL); null_vr / null_val: pass NULL */
 int h_set(int k, int type, size_t n, const fmi2ValueReference *vrs, const void *values, int null_vr,
           int null_val) {
     Slot *s = &g_slot[k];
     static const int fns[4] = {F_SET_R, F_SET_I, F_SET_B, F_SET_S};
-    int expect_error = 0, ok, bad_utf8 = 0, r;
-    size_t i;
+    int expect_error, ok, bad_utf8, r;
     Known vals[MAXN];
     char what[200];
     if (!s->live) return 0;
-    if (n > 0 && (null_vr || null_val)) expect_error = 1;
-    for (i = 0; i < n && !null_val && type == T_STRING; i++) {
-        fmi2String x = ((const fmi2String *)values)[i];
-        if (x != NULL && !host_is_utf8(x)) bad_utf8 = 1;
-    }
-    if (bad_utf8 && M.utf8) expect_error = 1;
-    for (i = 0; i < n && !null_vr; i++) {
-        const EVar *v = host_var_of(type, vrs[i], NULL);
-        if (v == NULL || ((s->state & FN[fns[type]].mask) && !may_set(v, s->state))) expect_error = 1;
-        if (!null_val && type == T_REAL && !isfinite(((const fmi2Real *)values)[i])) expect_error = 1;
-        if (!null_val && type == T_STRING && ((const fmi2String *)values)[i] == NULL) expect_error = 1;
-    }
-    snprintf(what, sizeof what, "%s(slot %d, n %lu, vr[0] %u, value[0] %g%s%s)", FN[fns[type]].name, k,
-             (unsigned long)n, n && !null_vr ? (unsigned)vrs[0] : 0u,
-             n && !null_val && type == T_REAL ? ((const fmi2Real *)values)[0]
-             : n && !null_val && type == T_INTEGER ? (double)((const fmi2Integer *)values)[0]
-             : n && !null_val && type == T_BOOLEAN ? (double)((const fmi2Boolean *)values)[0] : 0.0,
-             null_vr ? ", vr NULL" : "", null_val ? ", value NULL" : "");
+    if (!null_val) host_as_known(type, n, values, sizeof(fmi2Boolean), vals);
+    expect_error = host_set_expect(s, fns[type], type, n, vrs, vals, null_vr, null_val, &bad_utf8);
+    host_describe(what, sizeof what, FN[fns[type]].name, k, n, NULL, type, vrs, vals, null_vr, null_val);
     begin(s);
     {
         const fmi2ValueReference *v = null_vr ? NULL : vrs;
@@ -506,7 +382,6 @@ int h_set(int k, int type, size_t n, const fmi2ValueReference *vrs, const void *
     if (bad_utf8 && r == fmi2Fatal) host_die("%s with a string that is not UTF-8 returned fmi2Fatal", what);
     ok = check(s, fns[type], r, expect_error, what);
     if (null_vr || null_val || !s->live) return ok;
-    as_known(type, n, values, vals);
     host_remember(s, type, n, vrs, vals, ok);
     return ok;
 }
@@ -527,8 +402,7 @@ int h_get(int k, int type, size_t n, const fmi2ValueReference *vrs, int null_vr,
     for (i = 0; i < n && !null_vr; i++)
         if (host_var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
     for (i = 0; i < MAXN; i++) rv[i] = 0, iv[i] = 0, bv[i] = 0, sv[i] = NULL;
-    snprintf(what, sizeof what, "%s(slot %d, n %lu, vr[0] %u%s%s)", FN[fns[type]].name, k, (unsigned long)n,
-             n && !null_vr ? (unsigned)vrs[0] : 0u, null_vr ? ", vr NULL" : "", null_val ? ", value NULL" : "");
+    host_describe(what, sizeof what, FN[fns[type]].name, k, n, NULL, type, vrs, NULL, null_vr, null_val);
     begin(s);
     switch (type) {
     case T_REAL: r = A.GetReal(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : rv); break;
@@ -538,8 +412,8 @@ int h_get(int k, int type, size_t n, const fmi2ValueReference *vrs, int null_vr,
     }
     ok = check(s, fns[type], r, expect_error, what);
     if (!ok || null_vr || null_val) return ok;
-    as_known(type, n, type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
-                      : type == T_BOOLEAN ? (const void *)bv : (const void *)sv, got);
+    host_as_known(type, n, type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
+                           : type == T_BOOLEAN ? (const void *)bv : (const void *)sv, sizeof(fmi2Boolean), got);
     host_check_read(s, type, n, vrs, got, what, NULL);
     return ok;
 }
@@ -624,34 +498,20 @@ int h_derivatives(int k, int which, size_t n, const fmi2ValueReference *vrs, fmi
     return check(s, fns[which], r, expect_error, what);
 }
 
-/* Calls on a NULL or foreign component: fmi2Error (or nothing for FreeInstance), no crash. */
-void h_bad(int which, int fn) {
-    static uint64_t zeros[64];
-    fmi2Component c;
-    if (!M.foreign) which = 0; /* only the guard promises to recognise foreign pointers */
-    c = which == 0 ? NULL : (fmi2Component)zeros;
+int api_bad(void *c, int fn, void **st) {
     fmi2ValueReference vr = 0;
     fmi2Real rv = 0;
-    fmi2FMUstate st = NULL;
     size_t size;
-    int r;
-    int j;
-    for (j = 0; which == 2 && j < NSTATES; j++)
-        if (g_state[j].used) c = (fmi2Component)g_state[j].s; /* a state is not a component */
-    switch (fn % 8) {
-    case 0: r = A.DoStep(c, 0.0, 0.1, fmi2True); break;
-    case 1: r = A.SetReal(c, &vr, 1, &rv); break;
-    case 2: r = A.GetReal(c, &vr, 1, &rv); break;
-    case 3: r = A.GetFMUstate(c, &st); break;
-    case 4: r = A.SerializedFMUstateSize(c, NULL, &size); break;
-    case 5: r = A.Reset(c); break;
-    case 6: r = A.Terminate(c); break;
-    default: A.FreeInstance(c); r = fmi2Error; break;
+    switch (fn) {
+    case 0: return A.DoStep(c, 0.0, 0.1, fmi2True);
+    case 1: return A.SetReal(c, &vr, 1, &rv);
+    case 2: return A.GetReal(c, &vr, 1, &rv);
+    case 3: return A.GetFMUstate(c, st);
+    case 4: return A.SerializedFMUstateSize(c, NULL, &size);
+    case 5: return A.Reset(c);
+    case 6: return A.Terminate(c);
+    default: A.FreeInstance(c); return fmi2Error;
     }
-    host_calls++;
-    host_trace("call %d on a %s component -> %s", fn % 8, which == 0 ? "NULL" : "foreign", status_name(r));
-    if (r != fmi2Error) host_die("a call on a NULL or foreign component returned %s, not fmi2Error", status_name(r));
-    if (st != NULL) host_die("fmi2GetFMUstate on a NULL or foreign component returned a state");
 }
 
 void h_version(void) {
@@ -673,10 +533,10 @@ void end_sequence(void) {
             host_die("after freeing every instance the inner library still holds %d FMU states", ns);
         S.reap();
     }
-    if (g_alloc_live != 0 && (!g_any_fatal || S.live))
+    if (g_alloc_live != 0 && (!host_any_fatal || S.live))
         host_die("%ld blocks allocated through the host's allocateMemory were not freed", g_alloc_live);
     g_alloc_live = 0;
-    g_any_fatal = 0;
+    host_any_fatal = 0;
 }
 
 /* ================================================================ the fuzz decoder */

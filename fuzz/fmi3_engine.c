@@ -37,7 +37,6 @@
 const char engine_tag[] = "fmi3";
 
 static void *g_fmu_handle;
-static int g_inst_counter;
 
 /* ================================================================ the API of the FMU */
 #define FMI3_FUNCTIONS(X)                                                                                   \
@@ -109,34 +108,6 @@ int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {
     return A.DeserializeFMUState(c, buf, n, st);
 }
 
-/* ================================================================ oracle state */
-const char *st_name(int s) {
-    switch (s) {
-    case ST_INST: return "instantiated";
-    case ST_INIT: return "initializationMode";
-    case ST_EVENT: return "eventMode";
-    case ST_STEP: return "stepMode";
-    case ST_TERM: return "terminated";
-    case ST_ERR: return "error";
-    case ST_FATAL: return "fatal";
-    default: return "?";
-    }
-}
-
-/* FMI 3.0 section 2.2.6.1 (which variables may be set in which state), with the project's contract
- * (inputs also before initialization).  0: may not (fmi3Error required), 1: may, 2: not judged. */
-static int may_set(const EVar *v, int state) {
-    if (v->variability == VA_CONSTANT || v->causality == CA_INDEPENDENT) return 0;
-    if (v->causality == CA_STRUCTURAL) return 2; /* configuration mode: not driven */
-    switch (state) {
-    case ST_INST: return v->causality == CA_INPUT || v->initial == IN_EXACT || v->initial == IN_APPROX;
-    case ST_INIT: return v->causality == CA_INPUT || v->initial == IN_EXACT;
-    case ST_EVENT:
-    case ST_STEP: return v->causality == CA_INPUT || (v->causality == CA_PARAMETER && v->variability == VA_TUNABLE);
-    default: return 0;
-    }
-}
-
 /* ================================================================ host callbacks */
 static void host_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
     Slot *s = (Slot *)env;
@@ -155,10 +126,7 @@ static void host_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3Stri
 /* ================================================================ the oracle */
 #define GETTABLE (ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR)
 #define SETTABLE (ST_INST | ST_INIT | ST_EVENT | ST_STEP)
-static struct {
-    const char *name;
-    int mask;
-} FN[F_N] = {
+FnInfo FN[F_N] = {
     [F_INSTANTIATE] = {"fmi3InstantiateCoSimulation", 0},
     [F_FREE] = {"fmi3FreeInstance", ST_LIVE | ST_FATAL},
     [F_DEBUG] = {"fmi3SetDebugLogging", ST_LIVE},
@@ -199,42 +167,6 @@ const char *status_name(int st) {
     return st >= 0 && st <= 4 ? n[st] : "invalid";
 }
 
-void begin(Slot *s) {
-    s->msgs = 0;
-    s->worst_msg = -1;
-}
-
-/* Check one call's status against FMI 3.0 and the contract; returns 1 if it was "allowed and
- * succeeded" (OK or Warning).  expect_error: the arguments are invalid by the contract. */
-int check(Slot *s, int f, int st, int expect_error, const char *what) {
-    int allowed = (s->state & FN[f].mask) != 0;
-    host_calls++;
-    if (st >= 0 && st <= 4) host_by_status[st]++;
-    host_trace("%s -> %s [%s]", what, status_name(st), st_name(s->state));
-    if (st < fmi3OK || st > fmi3Fatal) host_die("%s returned the invalid status %d", what, st);
-    if (!allowed && st != fmi3Error)
-        host_die("%s in state %s returned %s; a call the state machine does not allow must return fmi3Error (FMI 3.0 "
-            "section 2.2.3)", what, st_name(s->state), status_name(st));
-    if (allowed && expect_error && st != fmi3Error && st != fmi3Fatal)
-        host_die("%s returned %s; invalid arguments must give fmi3Error", what, status_name(st));
-    if (s->cbmode == 0) { /* the host gave a logger */
-        if (st >= fmi3Discard && s->msgs == 0)
-            host_die("%s returned %s without a logged message", what, status_name(st));
-        if (st <= fmi3Warning && s->worst_msg >= fmi3Discard)
-            host_die("%s returned %s but logged a message of status %s",
-                     what, status_name(st), status_name(s->worst_msg));
-    }
-    if (st == fmi3Fatal) {
-        s->state = ST_FATAL;
-        return 0;
-    }
-    if (st == fmi3Error) {
-        if (s->state != ST_FATAL) s->state = ST_ERR;
-        return 0;
-    }
-    if (!allowed) return 0;
-    return st != fmi3Discard; /* fmi3Discard: "the FMU is in the same state as before the call" */
-}
 /* ================================================================ serialized-state envelope */
 /* hgs3 (fmus/native/src/fmi3_api.c): magic, FMI state word, time (8 bytes), the slave's bytes, FNV-1a of
  * the instantiation token, CRC-32 of everything before */
@@ -274,6 +206,8 @@ static void state_rules(void) {
     R.setup_cases = 5;
     R.cycle_state = 1;
     R.unpredictable = check_unpredictable;
+    R.event = ST_EVENT, R.st4 = "eventMode", R.st8 = "stepMode", R.discard_any = 1;
+    R.sm_ref = " (FMI 3.0 section 2.2.3)", R.instance = "instance", R.bad_calls = 9;
     /* the modes and capabilities this FMU has */
     if (!M.has_event_mode) FN[F_ENTER_EVENT].mask = FN[F_ENTER_STEP].mask = FN[F_UPDATE_DISCRETE].mask =
         FN[F_EVALUATE_DISCRETE].mask = 0;
@@ -292,22 +226,10 @@ int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, 
                   int early_return, int n_required, int visible, int logging) {
     Slot *s = &g_slot[k];
     char name[4200];
-    const char *token, *res;
+    const char *token, *res, *nm = host_new_instance(k, name_mode, cb_mode, name, sizeof name);
     int expect_null;
     fmi3ValueReference req[2] = {0, 1};
     fmi3Instance c;
-    if (s->live) h_free_instance(k);
-    memset(s, 0, sizeof *s);
-    snprintf(s->name, sizeof s->name, "inst%d_%d", k, ++g_inst_counter);
-    snprintf(name, sizeof name, "%s", s->name);
-    if (name_mode == 4) snprintf(name, sizeof name, "%s\xff\xc0", s->name);
-    if (name_mode == 3) {
-        memset(name, 'n', sizeof name - 1);
-        name[sizeof name - 1] = '\0';
-        memcpy(name, s->name, strlen(s->name));
-        name[8] = '%';
-    }
-    s->cbmode = cb_mode;
     token = token_mode == 0 ? M.id : token_mode == 1 ? "{00000000-0000-0000-0000-000000000000}"
           : token_mode == 2 ? NULL : "";
     res = res_mode == 0 ? M.resource : res_mode == 1 ? NULL : res_mode == 2 ? "/dev/null" : "/tmp/\xff\xfe/";
@@ -316,10 +238,7 @@ int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, 
      * must raise an error" */
     expect_null = token_mode != 0 || name_mode == 1 || name_mode == 2 || kind != 0 ||
                   (event_mode && !M.has_event_mode) || (M.utf8 && (name_mode == 4 || res_mode == 3));
-    begin(s);
-    s->state = ST_INST;
     {
-        const char *nm = name_mode == 1 ? NULL : name_mode == 2 ? "" : name;
         fmi3LogMessageCallback log = cb_mode == 1 ? NULL : host_logger;
         if (kind == 1)
             c = A.InstantiateModelExchange(nm, token, res, visible, logging, s, log);
@@ -338,14 +257,9 @@ int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, 
         host_die("fmi3Instantiate returned NULL without a message (FMI 3.0: logMessage is called with the reason)");
     if (c == NULL && cb_mode == 0 && s->worst_msg < fmi3Warning)
         host_die("fmi3Instantiate returned NULL but logged nothing worse than fmi3OK");
-    if (c == NULL) return 0;
-    if (name_mode >= 3) s->name[0] = '\0';
-    s->c = c;
-    s->live = 1;
+    if (!host_instance_up(k, c, name_mode)) return 0;
     s->event_mode = event_mode && M.has_event_mode;
     s->early_return = early_return;
-    s->known = host_known_new(M.nvars);
-    s->t_next = 0.0;
     return 1;
 }
 
@@ -421,18 +335,6 @@ int h_update_discrete(int k, int null_arg) {
                  what);
 }
 
-/* the values of a main type as the host records them */
-static void as_known(int type, size_t n, const void *values, Known *out) {
-    size_t i;
-    memset(out, 0, n * sizeof *out);
-    for (i = 0; i < n; i++) {
-        if (type == T_REAL) out[i].r = ((const double *)values)[i];
-        else if (type == T_INTEGER) out[i].i = ((const int32_t *)values)[i];
-        else if (type == T_BOOLEAN) out[i].b = ((const bool *)values)[i];
-        else out[i].s = (char *)((const fmi3String *)values)[i];
-    }
-}
-
 /* every Float64 an FMU of this project gives is finite, and the independent variable reads the time */
 static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, const char *what) {
     if (v->type == T_REAL && !isfinite(got->r))
@@ -447,31 +349,16 @@ int h_set(int k, int type, size_t n, const fmi3ValueReference *vrs, const void *
           int null_val, int nvalues_delta) {
     Slot *s = &g_slot[k];
     static const char *const names[T_MAIN] = {"fmi3SetFloat64", "fmi3SetInt32", "fmi3SetBoolean", "fmi3SetString"};
-    int expect_error = 0, ok, bad_utf8 = 0;
-    size_t i, nv = (size_t)((long)n + nvalues_delta);
+    int expect_error, ok, bad_utf8;
+    size_t nv = (size_t)((long)n + nvalues_delta);
     Known vals[MAXN];
     fmi3Status r;
     char what[200];
     if (!s->live) return 0;
-    if (n > 0 && (null_vr || null_val)) expect_error = 1;
+    if (!null_val) host_as_known(type, n, values, sizeof(bool), vals);
+    expect_error = host_set_expect(s, F_SET, type, n, vrs, vals, null_vr, null_val, &bad_utf8);
     if (nvalues_delta != 0) expect_error = 1; /* every variable is a scalar (the table has no dimensions) */
-    for (i = 0; i < n && !null_val && type == T_STRING; i++) {
-        fmi3String x = ((const fmi3String *)values)[i];
-        if (x != NULL && !host_is_utf8(x)) bad_utf8 = 1;
-    }
-    if (bad_utf8 && M.utf8) expect_error = 1;
-    for (i = 0; i < n && !null_vr; i++) {
-        const EVar *v = host_var_of(type, vrs[i], NULL);
-        if (v == NULL || ((s->state & FN[F_SET].mask) && may_set(v, s->state) == 0)) expect_error = 1;
-        if (!null_val && type == T_REAL && !isfinite(((const double *)values)[i])) expect_error = 1;
-        if (!null_val && type == T_STRING && ((const fmi3String *)values)[i] == NULL) expect_error = 1;
-    }
-    snprintf(what, sizeof what, "%s(slot %d, n %lu, nValues %lu, vr[0] %u, value[0] %g%s%s)", names[type], k,
-             (unsigned long)n, (unsigned long)nv, n && !null_vr ? (unsigned)vrs[0] : 0u,
-             n && !null_val && type == T_REAL ? ((const double *)values)[0]
-             : n && !null_val && type == T_INTEGER ? (double)((const int32_t *)values)[0]
-             : n && !null_val && type == T_BOOLEAN ? (double)((const bool *)values)[0] : 0.0,
-             null_vr ? ", vr NULL" : "", null_val ? ", value NULL" : "");
+    host_describe(what, sizeof what, names[type], k, n, &nv, type, vrs, vals, null_vr, null_val);
     begin(s);
     {
         const fmi3ValueReference *v = null_vr ? NULL : vrs;
@@ -487,7 +374,6 @@ int h_set(int k, int type, size_t n, const fmi3ValueReference *vrs, const void *
     ok = check(s, F_SET, r, expect_error, what);
     if (null_vr || null_val || !s->live) return ok;
     if (r == fmi3Discard) return ok; /* "in the same state as before the call": nothing was set */
-    as_known(type, n, values, vals);
     host_remember(s, type, n, vrs, vals, ok);
     return ok;
 }
@@ -511,9 +397,7 @@ int h_get(int k, int type, size_t n, const fmi3ValueReference *vrs, int null_vr,
     for (i = 0; i < n && !null_vr; i++)
         if (host_var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
     for (i = 0; i < MAXN + 2; i++) rv[i] = 0, iv[i] = 0, bv[i] = false, sv[i] = NULL;
-    snprintf(what, sizeof what, "%s(slot %d, n %lu, nValues %lu, vr[0] %u%s%s)", names[type], k, (unsigned long)n,
-             (unsigned long)nv, n && !null_vr ? (unsigned)vrs[0] : 0u, null_vr ? ", vr NULL" : "",
-             null_val ? ", value NULL" : "");
+    host_describe(what, sizeof what, names[type], k, n, &nv, type, vrs, NULL, null_vr, null_val);
     begin(s);
     switch (type) {
     case T_REAL: r = A.GetFloat64(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : rv, nv); break;
@@ -523,8 +407,8 @@ int h_get(int k, int type, size_t n, const fmi3ValueReference *vrs, int null_vr,
     }
     ok = check(s, F_GET, r, expect_error, what);
     if (!ok || null_vr || null_val) return ok;
-    as_known(type, n, type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
-                      : type == T_BOOLEAN ? (const void *)bv : (const void *)sv, got);
+    host_as_known(type, n, type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
+                           : type == T_BOOLEAN ? (const void *)bv : (const void *)sv, sizeof(bool), got);
     host_check_read(s, type, n, vrs, got, what, check_read);
     return ok;
 }
@@ -711,36 +595,22 @@ void h_unsupported(int k, int which) {
     check(s, f, r, 1, what);
 }
 
-/* Calls on a NULL or foreign instance: fmi3Error (or nothing for fmi3FreeInstance), no crash. */
-void h_bad(int which, int fn) {
-    static uint64_t zeros[64];
-    fmi3Instance c;
+int api_bad(void *c, int fn, void **st) {
     fmi3ValueReference vr = 0;
     double rv = 0;
     bool b[3];
-    fmi3FMUState st = NULL;
     size_t size;
-    fmi3Status r;
-    int j;
-    if (!M.foreign) which = 0; /* foreign pointers only where the FMU promises to recognise them */
-    c = which == 0 ? NULL : (fmi3Instance)zeros;
-    for (j = 0; which == 2 && j < NSTATES; j++)
-        if (g_state[j].used) c = (fmi3Instance)g_state[j].s; /* a state is not an instance */
-    switch (fn % 9) {
-    case 0: r = A.DoStep(c, 0.0, 0.1, true, &b[0], &b[1], &b[2], &rv); break;
-    case 1: r = A.SetFloat64(c, &vr, 1, &rv, 1); break;
-    case 2: r = A.GetFloat64(c, &vr, 1, &rv, 1); break;
-    case 3: r = A.GetFMUState(c, &st); break;
-    case 4: r = A.SerializedFMUStateSize(c, NULL, &size); break;
-    case 5: r = A.Reset(c); break;
-    case 6: r = A.Terminate(c); break;
-    case 7: r = A.EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0); break;
-    default: A.FreeInstance(c); r = fmi3Error; break;
+    switch (fn) {
+    case 0: return A.DoStep(c, 0.0, 0.1, true, &b[0], &b[1], &b[2], &rv);
+    case 1: return A.SetFloat64(c, &vr, 1, &rv, 1);
+    case 2: return A.GetFloat64(c, &vr, 1, &rv, 1);
+    case 3: return A.GetFMUState(c, st);
+    case 4: return A.SerializedFMUStateSize(c, NULL, &size);
+    case 5: return A.Reset(c);
+    case 6: return A.Terminate(c);
+    case 7: return A.EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0);
+    default: A.FreeInstance(c); return fmi3Error;
     }
-    host_calls++;
-    host_trace("call %d on a %s instance -> %s", fn % 9, which == 0 ? "NULL" : "foreign", status_name(r));
-    if (r != fmi3Error) host_die("a call on a NULL or foreign instance returned %s, not fmi3Error", status_name(r));
-    if (st != NULL) host_die("fmi3GetFMUState on a NULL or foreign instance returned a state");
 }
 
 void h_version(void) {

@@ -281,17 +281,29 @@ typedef struct {
     int bool_values;       /* the battery sets Booleans to the first bool_values of their values */
     int setup_cases;       /* the bad arguments of h_setup the battery tries */
     int cycle_state;       /* the leak cycle gets an FMU state and leaves it to the FMU's free instance */
+    int event;             /* the oracle state of event mode (0: none), where the step mode's setters apply */
+    const char *st4, *st8; /* the names of the engine's own states 4 and 8 */
+    int discard_any;       /* fmi3Discard: any function may return it (FMI 2.0: those of FN.discard_ok) */
+    int discard_state;     /* the state a discarded step leaves (0: the state before the call) */
+    const char *sm_ref;    /* the section a state machine violation cites */
+    const char *instance;  /* "component" (FMI 2.0) or "instance" (FMI 3.0), in messages */
+    int bad_calls;         /* h_bad's calls: api_bad(c, fn) for fn < bad_calls */
 } Rules;
 
 extern Rules R;
 
+/* Per function of the engine (Fn): its name, the states where FMI allows it, and (FMI 2.0) whether it may
+ * return fmi2Discard. */
+typedef struct {
+    const char *name;
+    int mask, discard_ok;
+} FnInfo;
+extern FnInfo FN[];
+extern int host_any_fatal; /* an instance returned fmi2Fatal / fmi3Fatal in this sequence */
+
 /* Each engine defines these: the FMU's functions with the host's types (status as int), the name of
  * function f, and the oracle's verdict on one call (1: allowed and OK or Warning). */
-const char *fn_name(int f);
-int check(Slot *s, int f, int status, int expect_error, const char *what);
-void begin(Slot *s);
 const char *status_name(int st);
-const char *st_name(int st);
 void api_free_instance(void *c);
 int api_set_debug(void *c, int on, size_t n, const char *const *cats);
 int api_get_state(void *c, void **st);
@@ -328,6 +340,28 @@ int h_ser_size(int k, int j, int mode, size_t *out); /* 0 state j, 1 size NULL, 
 #define NULL_BUF 300000
 int h_serialize(int k, int j, int b, int delta);
 int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *raw, size_t nraw);
+int api_bad(void *c, int fn, void **st); /* call fn of h_bad on c (*st: what fmi2GetFMUstate returned) */
+const char *fn_name(int f);
+const char *st_name(int st);
+void begin(Slot *s); /* before a call on s: no message yet */
+/* The oracle's verdict on one call's status: 1 if it was allowed and OK or Warning.  expect_error: the
+ * arguments are invalid by the contract. */
+int check(Slot *s, int f, int status, int expect_error, const char *what);
+/* May v be set in the oracle state?  0: no (fmi2Error / fmi3Error), 1: yes, 2: not judged */
+int host_may_set(const EVar *v, int state);
+/* A new instance in slot k (the old one freed): its name, callback mode and the instantiate's message
+ * count; returns the instanceName to pass (name_mode 0 normal, 1 NULL, 2 empty, 3 long, 4 not UTF-8). */
+const char *host_new_instance(int k, int name_mode, int cb_mode, char *name, size_t cap);
+int host_instance_up(int k, void *c, int name_mode); /* after instantiate returned c (0: NULL) */
+/* n values of a main type as Known (bool_size: of the version's Boolean) */
+void host_as_known(int type, size_t n, const void *values, size_t bool_size, Known *out);
+/* What setting n values (vals, unless null_val) with function f must give (1: fmi2Error / fmi3Error);
+ * *bad_utf8: a string is not UTF-8 */
+int host_set_expect(const Slot *s, int f, int type, size_t n, const uint32_t *vrs, const Known *vals,
+                    int null_vr, int null_val, int *bad_utf8);
+/* "name(slot k, n N[, nValues NV], vr[0] V[, value[0] X][, vr NULL][, value NULL])" (nv, vals: NULL for none) */
+void host_describe(char *what, size_t cap, const char *name, int k, size_t n, const size_t *nv, int type,
+                   const uint32_t *vrs, const Known *vals, int null_vr, int null_val);
 void *foreign_pointer(int which);
 /* after a set of n main-type values (vals: the values as Known) that succeeded (ok) or not */
 void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known *vals, int ok);

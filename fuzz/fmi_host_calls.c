@@ -8,6 +8,7 @@
 #include "fmi_host.h"
 
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,7 +17,120 @@ Slot g_slot[NSLOTS];
 HState g_state[NSTATES];
 Blob g_blob[NBLOBS];
 
+/* ================================================================ the oracle */
+int host_any_fatal;
+
+const char *st_name(int s) {
+    switch (s) {
+    case ST_INST: return "instantiated";
+    case ST_INIT: return "initializationMode";
+    case 4: return R.st4;
+    case 8: return R.st8;
+    case ST_TERM: return "terminated";
+    case ST_ERR: return "error";
+    case ST_FATAL: return "fatal";
+    default: return "?";
+    }
+}
+
+void begin(Slot *s) {
+    s->msgs = 0;
+    s->worst_msg = -1;
+}
+
+/* FMI 2.0 section 2.1.3 and FMI 3.0 section 2.2.3 (statuses), the state machines (FN.mask) and the
+ * contract (docs/robustness.md) */
+int check(Slot *s, int f, int st, int expect_error, const char *what) {
+    int allowed = (s->state & FN[f].mask) != 0;
+    host_calls++;
+    if (st >= 0 && st <= 4) host_by_status[st]++;
+    host_trace("%s -> %s [%s]", what, status_name(st), st_name(s->state));
+    if (st < 0 || st > 4) host_die("%s returned the invalid status %d (%s)", what, st, status_name(st));
+    if (st == 2 && !FN[f].discard_ok && !R.discard_any)
+        host_die("%s returned fmi2Discard, which FMI 2.0 allows only for fmi2DoStep, the setters and "
+                 "fmi2GetXXXStatus", what);
+    if (!allowed && st != 3)
+        host_die("%s in state %s returned %s; a call the state machine does not allow must return %s%s", what,
+                 st_name(s->state), status_name(st), status_name(3), R.sm_ref);
+    if (allowed && expect_error && st != 3 && st != 4)
+        host_die("%s returned %s; invalid arguments must give %s", what, status_name(st), status_name(3));
+    if (s->cbmode != 1) { /* the host gave a logger */
+        if (st >= 2 && s->msgs == 0) host_die("%s returned %s without a logged message", what, status_name(st));
+        if (st <= 1 && s->worst_msg >= 2)
+            host_die("%s returned %s but logged a message of status %s", what, status_name(st),
+                     status_name(s->worst_msg));
+    }
+    if (st == 4) {
+        s->state = ST_FATAL;
+        host_any_fatal = 1;
+        return 0;
+    }
+    if (st == 3 && s->state != ST_FATAL) s->state = ST_ERR;
+    if (st == 2 && allowed && f == F_DO_STEP && R.discard_state) s->state = R.discard_state;
+    return allowed && st <= 1; /* fmi3Discard: "the FMU is in the same state as before the call" */
+}
+
+int host_may_set(const EVar *v, int state) {
+    if (v->variability == VA_CONSTANT || v->causality == CA_INDEPENDENT) return 0;
+    if (v->causality == CA_STRUCTURAL) return 2; /* configuration mode: not driven */
+    if (state == ST_INST) return v->causality == CA_INPUT || v->initial == IN_EXACT || v->initial == IN_APPROX;
+    if (state == ST_INIT) return v->causality == CA_INPUT || v->initial == IN_EXACT;
+    if (state == R.step || state == R.event)
+        return v->causality == CA_INPUT || (v->causality == CA_PARAMETER && v->variability == VA_TUNABLE);
+    return 0;
+}
+
+/* Calls on a NULL or foreign instance: fmi2Error / fmi3Error (or nothing for FreeInstance), no crash. */
+void h_bad(int which, int fn) {
+    static uint64_t zeros[64];
+    void *c, *st = NULL;
+    int r, j;
+    if (!M.foreign) which = 0; /* foreign pointers only where the FMU promises to recognise them */
+    c = which == 0 ? NULL : zeros;
+    for (j = 0; which == 2 && j < NSTATES; j++)
+        if (g_state[j].used) c = g_state[j].s; /* a state is not an instance */
+    r = api_bad(c, fn % R.bad_calls, &st);
+    host_calls++;
+    host_trace("call %d on a %s %s -> %s", fn % R.bad_calls, which == 0 ? "NULL" : "foreign", R.instance,
+               status_name(r));
+    if (r != 3) host_die("a call on a NULL or foreign %s returned %s, not %s", R.instance, status_name(r),
+                         status_name(3));
+    if (st != NULL) host_die("%s on a NULL or foreign %s returned a state", fn_name(F_GET_STATE), R.instance);
+}
+
 /* ================================================================ instances */
+const char *host_new_instance(int k, int name_mode, int cb_mode, char *name, size_t cap) {
+    static int counter;
+    Slot *s = &g_slot[k];
+    if (s->live) h_free_instance(k);
+    memset(s, 0, sizeof *s);
+    snprintf(s->name, sizeof s->name, "inst%d_%d", k, ++counter);
+    snprintf(name, cap, "%s", s->name);
+    if (name_mode == 4) snprintf(name, cap, "%s\xff\xc0", s->name);
+    if (name_mode == 3) {
+        memset(name, 'n', cap - 1);
+        name[cap - 1] = '\0';
+        memcpy(name, s->name, strlen(s->name));
+        name[8] = '%';
+    }
+    s->cbmode = cb_mode;
+    begin(s);
+    s->state = ST_INST;
+    return name_mode == 1 ? NULL : name_mode == 2 ? "" : name;
+}
+
+int host_instance_up(int k, void *c, int name_mode) {
+    Slot *s = &g_slot[k];
+    if (c == NULL) return 0;
+    if (name_mode >= 3) s->name[0] = '\0'; /* long or odd names: the logger does not compare them */
+    s->c = c;
+    s->live = 1;
+    s->known = host_known_new(M.nvars);
+    s->t_next = 0.0;
+    return 1;
+}
+
+
 static void drop_states_of(int k) {
     int j;
     for (j = 0; j < NSTATES; j++)
@@ -61,6 +175,46 @@ int h_debug(int k, int on, int ncat_mode) {
 }
 
 /* ================================================================ values set and read */
+void host_as_known(int type, size_t n, const void *values, size_t bool_size, Known *out) {
+    size_t i;
+    memset(out, 0, n * sizeof *out);
+    for (i = 0; i < n; i++) {
+        if (type == T_REAL) out[i].r = ((const double *)values)[i];
+        else if (type == T_INTEGER) out[i].i = ((const int32_t *)values)[i];
+        else if (type == T_BOOLEAN) out[i].b = bool_size == 1 ? ((const bool *)values)[i] : ((const int *)values)[i];
+        else out[i].s = (char *)((const char *const *)values)[i];
+    }
+}
+
+int host_set_expect(const Slot *s, int f, int type, size_t n, const uint32_t *vrs, const Known *vals,
+                    int null_vr, int null_val, int *bad_utf8) {
+    int expect_error = n > 0 && (null_vr || null_val);
+    size_t i;
+    *bad_utf8 = 0;
+    for (i = 0; i < n && !null_val && type == T_STRING; i++)
+        if (vals[i].s != NULL && !host_is_utf8(vals[i].s)) *bad_utf8 = 1;
+    if (*bad_utf8 && M.utf8) expect_error = 1;
+    for (i = 0; i < n && !null_vr; i++) {
+        const EVar *v = host_var_of(type, vrs[i], NULL);
+        if (v == NULL || ((s->state & FN[f].mask) && host_may_set(v, s->state) == 0)) expect_error = 1;
+        if (!null_val && type == T_REAL && !isfinite(vals[i].r)) expect_error = 1;
+        if (!null_val && type == T_STRING && vals[i].s == NULL) expect_error = 1;
+    }
+    return expect_error;
+}
+
+void host_describe(char *what, size_t cap, const char *name, int k, size_t n, const size_t *nv, int type,
+                   const uint32_t *vrs, const Known *vals, int null_vr, int null_val) {
+    char nvs[40] = "", val[48] = "";
+    if (nv) snprintf(nvs, sizeof nvs, ", nValues %lu", (unsigned long)*nv);
+    if (vals)
+        snprintf(val, sizeof val, ", value[0] %g", n && !null_val && type == T_REAL ? vals[0].r
+                 : n && !null_val && type == T_INTEGER ? (double)vals[0].i
+                 : n && !null_val && type == T_BOOLEAN ? (double)vals[0].b : 0.0);
+    snprintf(what, cap, "%s(slot %d, n %lu%s, vr[0] %u%s%s%s)", name, k, (unsigned long)n, nvs,
+             n && !null_vr ? (unsigned)vrs[0] : 0u, val, null_vr ? ", vr NULL" : "", null_val ? ", value NULL" : "");
+}
+
 void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known *vals, int ok) {
     size_t i, j;
     for (i = 0; i < n; i++) {
