@@ -28,16 +28,11 @@
 
 #include "fmi2Functions.h"
 
-/* the guard's table types (fmus/guard/fmi2guard.c) */
-enum { T_REAL = 0, T_INTEGER = 1, T_BOOLEAN = 2, T_STRING = 3 };
-enum { C_PARAMETER = 0, C_CALCULATED_PARAMETER, C_INPUT, C_OUTPUT, C_LOCAL, C_INDEPENDENT };
-enum { V_CONSTANT = 0, V_FIXED, V_TUNABLE, V_DISCRETE, V_CONTINUOUS };
-enum { I_NONE = 0, I_EXACT, I_APPROX, I_CALCULATED };
-typedef struct {
-    fmi2ValueReference vr;
-    unsigned char causality, variability, initial;
-    const char *name;
-} GuardVar;
+/* the names and the record of the variable tables guard.py generates (as fmus/guard/fmi2guard.c has them) */
+enum { T_REAL, T_INTEGER, T_BOOLEAN, T_STRING };
+enum { C_PARAMETER, C_CALCULATED_PARAMETER, C_INPUT, C_OUTPUT, C_LOCAL, C_INDEPENDENT, V_CONSTANT = 0, V_FIXED,
+       V_TUNABLE, V_DISCRETE, V_CONTINUOUS, I_NONE = 0, I_EXACT, I_APPROX, I_CALCULATED };
+typedef struct { fmi2ValueReference vr; unsigned char causality, variability, initial; const char *name; } GuardVar;
 #include GUARD_TABLES_HEADER
 
 #define STUB_EXPORT __attribute__((visibility("default")))
@@ -338,102 +333,56 @@ FMI2_Export fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean td, fmi2
     return with_fault(p, take_fault(K_SETUP), fmi2OK);
 }
 
-FMI2_Export fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-    StubInst *p = inst_of(c, "fmi2EnterInitializationMode");
-    return with_fault(p, take_fault(K_INIT), fmi2OK);
-}
-
-FMI2_Export fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-    StubInst *p = inst_of(c, "fmi2ExitInitializationMode");
-    /* an fmi2OK message with printf conversions, as a Python slave may log */
-    log_msg(p, fmi2OK, 0, "stub initialized: 100% done %s");
-    return with_fault(p, take_fault(K_INIT), fmi2OK);
-}
-
-FMI2_Export fmi2Status fmi2Terminate(fmi2Component c) {
-    StubInst *p = inst_of(c, "fmi2Terminate");
-    return with_fault(p, take_fault(K_TERMINATE_RESET), fmi2OK);
-}
-
-FMI2_Export fmi2Status fmi2Reset(fmi2Component c) {
-    StubInst *p = inst_of(c, "fmi2Reset");
-    defaults(p);
-    return with_fault(p, take_fault(K_TERMINATE_RESET), fmi2OK);
-}
-
-#define ARRAYS_PRESENT(fn)                                                                         \
-    if (nvr > 0 && (vr == NULL || value == NULL)) broken(fn, "forwarded a NULL array")
-
-FMI2_Export fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
-    StubInst *p = inst_of(c, "fmi2GetReal");
-    size_t k;
-    ARRAYS_PRESENT("fmi2GetReal");
-    for (k = 0; k < nvr; k++) value[k] = p->r[index_of(T_REAL, vr[k], "fmi2GetReal")];
-    return with_fault(p, take_fault(K_GET), fmi2OK);
-}
-
-FMI2_Export fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                      fmi2Integer value[]) {
-    StubInst *p = inst_of(c, "fmi2GetInteger");
-    size_t k;
-    ARRAYS_PRESENT("fmi2GetInteger");
-    for (k = 0; k < nvr; k++) value[k] = p->i[index_of(T_INTEGER, vr[k], "fmi2GetInteger")];
-    return with_fault(p, take_fault(K_GET), fmi2OK);
-}
-
-FMI2_Export fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                      fmi2Boolean value[]) {
-    StubInst *p = inst_of(c, "fmi2GetBoolean");
-    size_t k;
-    ARRAYS_PRESENT("fmi2GetBoolean");
-    for (k = 0; k < nvr; k++) value[k] = p->b[index_of(T_BOOLEAN, vr[k], "fmi2GetBoolean")];
-    return with_fault(p, take_fault(K_GET), fmi2OK);
-}
-
-FMI2_Export fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                     fmi2String value[]) {
-    StubInst *p = inst_of(c, "fmi2GetString");
-    size_t k;
-    ARRAYS_PRESENT("fmi2GetString");
-    for (k = 0; k < nvr; k++) value[k] = p->s[index_of(T_STRING, vr[k], "fmi2GetString")];
-    return with_fault(p, take_fault(K_GET), fmi2OK);
-}
-
-FMI2_Export fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                   const fmi2Real value[]) {
-    StubInst *p = inst_of(c, "fmi2SetReal");
-    size_t k;
-    ARRAYS_PRESENT("fmi2SetReal");
-    for (k = 0; k < nvr; k++) {
-        if (!isfinite(value[k])) broken("fmi2SetReal", "forwarded a non-finite value");
-        p->r[index_of(T_REAL, vr[k], "fmi2SetReal")] = value[k];
+/* the calls of one instance argument: BODY, then the fault of kind KIND */
+#define STUB_SIMPLE(F, KIND, BODY)                                          \
+    FMI2_Export fmi2Status fmi2##F(fmi2Component c) {                       \
+        StubInst *p = inst_of(c, "fmi2" #F);                                \
+        BODY;                                                               \
+        return with_fault(p, take_fault(KIND), fmi2OK);                     \
     }
-    return with_fault(p, take_fault(K_SET), fmi2OK);
-}
+STUB_SIMPLE(EnterInitializationMode, K_INIT, (void)0)
+/* an fmi2OK message with printf conversions, as a Python slave may log */
+STUB_SIMPLE(ExitInitializationMode, K_INIT, log_msg(p, fmi2OK, 0, "stub initialized: 100% done %s"))
+STUB_SIMPLE(Terminate, K_TERMINATE_RESET, (void)0)
+STUB_SIMPLE(Reset, K_TERMINATE_RESET, defaults(p))
 
-FMI2_Export fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                      const fmi2Integer value[]) {
-    StubInst *p = inst_of(c, "fmi2SetInteger");
-    size_t k;
-    ARRAYS_PRESENT("fmi2SetInteger");
-    for (k = 0; k < nvr; k++) p->i[index_of(T_INTEGER, vr[k], "fmi2SetInteger")] = value[k];
-    return with_fault(p, take_fault(K_SET), fmi2OK);
-}
+/* fmi2Get<T> / fmi2Set<T>: the guard forwards only arrays that are there and known value references of
+ * the right type; FIELD is the instance's array of the type, CHECK what a set's value must be */
+#define STUB_GET(T, CT, TYPE, FIELD)                                                                   \
+    FMI2_Export fmi2Status fmi2Get##T(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,      \
+                                      CT value[]) {                                                    \
+        StubInst *p = inst_of(c, "fmi2Get" #T);                                                        \
+        size_t k;                                                                                      \
+        if (nvr > 0 && (vr == NULL || value == NULL)) broken("fmi2Get" #T, "forwarded a NULL array");  \
+        for (k = 0; k < nvr; k++) value[k] = p->FIELD[index_of(TYPE, vr[k], "fmi2Get" #T)];            \
+        return with_fault(p, take_fault(K_GET), fmi2OK);                                               \
+    }
+STUB_GET(Real, fmi2Real, T_REAL, r)
+STUB_GET(Integer, fmi2Integer, T_INTEGER, i)
+STUB_GET(Boolean, fmi2Boolean, T_BOOLEAN, b)
+STUB_GET(String, fmi2String, T_STRING, s)
 
-FMI2_Export fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                      const fmi2Boolean value[]) {
-    StubInst *p = inst_of(c, "fmi2SetBoolean");
-    size_t k;
-    ARRAYS_PRESENT("fmi2SetBoolean");
-    for (k = 0; k < nvr; k++) p->b[index_of(T_BOOLEAN, vr[k], "fmi2SetBoolean")] = value[k] ? fmi2True : fmi2False;
-    return with_fault(p, take_fault(K_SET), fmi2OK);
-}
+#define STUB_SET(T, CT, TYPE, FIELD, CHECK, VALUE)                                                     \
+    FMI2_Export fmi2Status fmi2Set##T(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,      \
+                                      const CT value[]) {                                              \
+        StubInst *p = inst_of(c, "fmi2Set" #T);                                                        \
+        size_t k;                                                                                      \
+        if (nvr > 0 && (vr == NULL || value == NULL)) broken("fmi2Set" #T, "forwarded a NULL array");  \
+        for (k = 0; k < nvr; k++) {                                                                    \
+            if (!(CHECK)) broken("fmi2Set" #T, "forwarded a non-finite value");                        \
+            p->FIELD[index_of(TYPE, vr[k], "fmi2Set" #T)] = VALUE;                                     \
+        }                                                                                              \
+        return with_fault(p, take_fault(K_SET), fmi2OK);                                               \
+    }
+STUB_SET(Real, fmi2Real, T_REAL, r, isfinite(value[k]), value[k])
+STUB_SET(Integer, fmi2Integer, T_INTEGER, i, 1, value[k])
+STUB_SET(Boolean, fmi2Boolean, T_BOOLEAN, b, 1, value[k] ? fmi2True : fmi2False)
 
 FMI2_Export fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                      const fmi2String value[]) {
     StubInst *p = inst_of(c, "fmi2SetString");
     size_t k;
-    ARRAYS_PRESENT("fmi2SetString");
+    if (nvr > 0 && (vr == NULL || value == NULL)) broken("fmi2SetString", "forwarded a NULL array");
     for (k = 0; k < nvr; k++) {
         int idx = index_of(T_STRING, vr[k], "fmi2SetString");
         char *d;
@@ -698,37 +647,25 @@ FMI2_Export fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2V
     return with_fault(p, take_fault(K_GET), fmi2OK);
 }
 
-FMI2_Export fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    (void)s, (void)value;
-    inst_of(c, "fmi2GetStatus");
-    broken("fmi2GetStatus", "forwarded (the guard answers it itself)");
-    return fmi2Error;
-}
+/* fmi2GetStatus, fmi2GetIntegerStatus and fmi2GetStringStatus: the guard answers them itself */
+#define STUB_NOT_FORWARDED(T, CT)                                                              \
+    FMI2_Export fmi2Status fmi2Get##T(fmi2Component c, const fmi2StatusKind s, CT *value) {    \
+        (void)s, (void)value;                                                                  \
+        inst_of(c, "fmi2Get" #T);                                                              \
+        broken("fmi2Get" #T, "forwarded (the guard answers it itself)");                       \
+        return fmi2Error;                                                                      \
+    }
+STUB_NOT_FORWARDED(Status, fmi2Status)
+STUB_NOT_FORWARDED(IntegerStatus, fmi2Integer)
+STUB_NOT_FORWARDED(StringStatus, fmi2String)
 
-FMI2_Export fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    StubInst *p = inst_of(c, "fmi2GetRealStatus");
-    if (value == NULL || s != fmi2LastSuccessfulTime) broken("fmi2GetRealStatus", "forwarded a NULL value or kind");
-    *value = p->time;
-    return with_fault(p, take_fault(K_STATUS), fmi2OK);
-}
-
-FMI2_Export fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
-    (void)s, (void)value;
-    inst_of(c, "fmi2GetIntegerStatus");
-    broken("fmi2GetIntegerStatus", "forwarded (the guard answers it itself)");
-    return fmi2Error;
-}
-
-FMI2_Export fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
-    StubInst *p = inst_of(c, "fmi2GetBooleanStatus");
-    if (value == NULL || s != fmi2Terminated) broken("fmi2GetBooleanStatus", "forwarded a NULL value or kind");
-    *value = fmi2False;
-    return with_fault(p, take_fault(K_STATUS), fmi2OK);
-}
-
-FMI2_Export fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
-    (void)s, (void)value;
-    inst_of(c, "fmi2GetStringStatus");
-    broken("fmi2GetStringStatus", "forwarded (the guard answers it itself)");
-    return fmi2Error;
-}
+/* the kind of each that the guard forwards, and the value */
+#define STUB_STATUS(T, CT, KIND, VALUE)                                                                 \
+    FMI2_Export fmi2Status fmi2Get##T(fmi2Component c, const fmi2StatusKind s, CT *value) {             \
+        StubInst *p = inst_of(c, "fmi2Get" #T);                                                         \
+        if (value == NULL || s != KIND) broken("fmi2Get" #T, "forwarded a NULL value or kind");         \
+        *value = VALUE;                                                                                 \
+        return with_fault(p, take_fault(K_STATUS), fmi2OK);                                             \
+    }
+STUB_STATUS(RealStatus, fmi2Real, fmi2LastSuccessfulTime, p->time)
+STUB_STATUS(BooleanStatus, fmi2Boolean, fmi2Terminated, fmi2False)
