@@ -99,25 +99,7 @@ void battery_blobs(void) {
 /* Several instances side by side, a state of one used with another, frees in every order. */
 void battery_instances(void) {
     int k;
-    for (k = 0; k < NSLOTS; k++) bring_up(k, ST_SC);
-    h_get_state(0, 0, 0);
-    h_get_state(1, 1, 0);
-    h_free_instance(1); /* with a state held: the FMU frees it */
-    h_do_step(0, 0.0, 1e-3, 0, 0);
-    h_do_step(2, 0.0, 1e-3, 0, 0);
-    h_free_instance(0);
-    bring_up(0, ST_INIT);
-    h_free_instance(2);
-    end_sequence();
-    /* a state overwritten by another instance becomes that instance's: it outlives its first owner */
-    bring_up(0, ST_SC);
-    bring_up(2, ST_SC);
-    h_get_state(0, 0, 0);
-    h_get_state(2, 0, 0);
-    h_free_instance(0);
-    h_set_state(2, 0, 0);
-    h_do_step(2, g_slot[2].t_next, 1e-3, 0, 0);
-    end_sequence();
+    battery_side_by_side(0);
     /* instantiate variants */
     for (k = 1; k <= 4; k++) {
         if (h_instantiate(0, k, fmi2CoSimulation, 0, 0, 0, 0, 0)) initialize(0);
@@ -140,9 +122,6 @@ void battery_instances(void) {
         h_free_instance(0);
     }
     end_sequence();
-    for (k = 0; k < 8; k++) h_bad(k % 3, k);
-    for (k = 0; k < 24; k++) h_bad(k % 3, k / 3);
-    h_version();
-    end_sequence();
+    battery_bad();
 }
 

@@ -136,6 +136,40 @@ static void battery_states(void) {
     end_sequence();
 }
 
+/* Several instances side by side, a state of one used with another, frees in every order (a battery_instances
+ * begins with it); the second instance steps at its next time (NaN after the state) or at 0 (t_zero). */
+void battery_side_by_side(int t_zero) {
+    int k;
+    for (k = 0; k < NSLOTS; k++) bring_up(k, R.step);
+    h_get_state(0, 0, 0);
+    h_get_state(1, 1, 0);
+    h_free_instance(1); /* with a state held: the FMU frees it */
+    h_do_step(0, 0.0, 1e-3, 0, 0);
+    h_do_step(2, 0.0, 1e-3, 0, 0);
+    h_free_instance(0);
+    bring_up(0, ST_INIT);
+    h_free_instance(2);
+    end_sequence();
+    /* a state overwritten by another instance becomes that instance's: it outlives its first owner */
+    bring_up(0, R.step);
+    bring_up(2, R.step);
+    h_get_state(0, 0, 0);
+    h_get_state(2, 0, 0);
+    h_free_instance(0);
+    h_set_state(2, 0, 0);
+    h_do_step(2, t_zero ? 0.0 : g_slot[2].t_next, 1e-3, 0, 0);
+    end_sequence();
+}
+
+/* NULL and foreign instances (a battery_instances ends with it) */
+void battery_bad(void) {
+    int k;
+    for (k = 0; k < R.bad_calls; k++) h_bad(k % 3, k);
+    for (k = 0; k < 3 * R.bad_calls; k++) h_bad(k % 3, k / 3);
+    h_version();
+    end_sequence();
+}
+
 void engine_battery(void) {
     host_trace_reset();
     battery_calls_in_states();

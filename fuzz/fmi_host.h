@@ -373,6 +373,8 @@ void host_drop_states(int free_odd_only); /* the end of a sequence: states, inst
 /* ---------------------------------------------------------------- the battery (fmi_battery.c) */
 int battery_state(int si);  /* instantiated, initializationMode, stepping, terminated, error (si 0-4) */
 int bring_up(int k, int to); /* a new instance in oracle state `to` (0: it did not get there) */
+void battery_side_by_side(int t_zero); /* instances side by side (t_zero: the last step at 0, not t_next) */
+void battery_bad(void);                /* NULL and foreign instances, fmi*GetVersion */
 
 /* ---------------------------------------------------------------- the decoder */
 /* the ops both versions decode alike; an engine lists its ops by these numbers (its own from OP_OWN) */
