@@ -16,18 +16,6 @@ int h_init(int k, int tol_def, double tol, double start, int stop_def, double st
     return h_setup(k, tol_def, tol, start, stop_def, stop) && h_simple(k, F_ENTER);
 }
 
-int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
-    static const uint8_t zero[8] = {0};
-    fmi2Real x = host_real_value(sel, v, zero);
-    fmi2Integer iv = host_int_value(sel, v, zero);
-    fmi2Boolean bv = bool_value(sel);
-    fmi2String sv = host_string_value(sel, v);
-    return h_set(k, type, 1, &vr, type == T_REAL ? (const void *)&x : type == T_INTEGER ? (const void *)&iv
-                                 : type == T_BOOLEAN ? (const void *)&bv : (const void *)&sv, 0, 0);
-}
-
-int h_get_n(int k, int type, size_t n, const uint32_t *vrs) { return h_get(k, type, n, vrs, 0, 0); }
-
 static void initialize(int k) {
     if (h_init(k, 0, 0.0, 0.0, 0, 0.0) && h_simple(k, F_EXIT)) h_do_step(k, 0.0, 1e-3, 0, 0);
 }
@@ -44,11 +32,11 @@ void battery_call(int f, int si, const uint32_t *vr) {
     case 2: h_simple(0, F_EXIT); break;
     case 3: h_simple(0, F_TERMINATE); break;
     case 4: h_simple(0, F_RESET); break;
-    case 5: case 6: case 7: case 8: h_get(0, f - 5, 2, vr, 0, 0); break;
-    case 9: h_set(0, T_REAL, 2, vr, x, 0, 0); break;
-    case 10: h_set(0, T_INTEGER, 1, vr, iv, 0, 0); break;
-    case 11: h_set(0, T_BOOLEAN, 1, vr, bv, 0, 0); break;
-    case 12: h_set(0, T_STRING, 1, vr, sv, 0, 0); break;
+    case 5: case 6: case 7: case 8: h_get(0, f - 5, 2, vr, 0, 0, 0); break;
+    case 9: h_set(0, T_REAL, 2, vr, x, 0, 0, 0); break;
+    case 10: h_set(0, T_INTEGER, 1, vr, iv, 0, 0, 0); break;
+    case 11: h_set(0, T_BOOLEAN, 1, vr, bv, 0, 0, 0); break;
+    case 12: h_set(0, T_STRING, 1, vr, sv, 0, 0, 0); break;
     case 13: h_get_state(0, 0, 0); h_set_state(0, 0, 0); h_free_state(0, 0, 0); break;
     case 14: h_get_state(0, 0, 0); h_serialize(0, 0, 0, 0); h_deserialize(0, 0, 0, 0, 0, NULL, 0); break;
     case 15: h_do_step(0, 0.0, 1e-3, 0, 0); break;
@@ -62,7 +50,7 @@ void battery_call(int f, int si, const uint32_t *vr) {
     case 23: h_derivatives(0, 1, 1, vr, 1, 1.0, 0); break;
     case 24: h_derivatives(0, 2, 1, vr, 1, 0.0, 0); break;
     case 25: h_debug(0, 1, 1); h_debug(0, 0, 2); break;
-    case 26: h_get(0, T_REAL, 1, vr, 1, 0); h_set(0, T_REAL, 1, vr, x, 0, 1); break;
+    case 26: h_get(0, T_REAL, 1, vr, 1, 0, 0); h_set(0, T_REAL, 1, vr, x, 0, 1, 0); break;
     case 27: h_get_state(0, 0, 1); h_set_state(0, 0, 1); h_free_state(0, 0, 1); break;
     case 28: h_free_state(0, 0, 2); h_set_state(0, 1, 2); h_free_state(0, 1, 3); break;
     default: h_version(); break;

@@ -194,7 +194,14 @@ Rules R;
 
 /* The guard's serialized states (HGS1: magic and FMI state word before the payload) are taken only at
  * their exact size; a stub fault may change the size the inner library gives, so it is asked twice. */
+/* fmi2Boolean is an int: besides fmi2False and fmi2True, a host may pass any other */
+static int bool_value(unsigned sel) {
+    static const fmi2Boolean b[] = {fmi2False, fmi2True, fmi2True, fmi2False, 2, -1, 255};
+    return b[sel % 7];
+}
+
 static void state_rules(void) {
+    int t;
     Envelope e = {0, 8, NULL, "{another FMU's GUID}", hgs1_state};
     e.magic = M.state_magic == HGS1_MAGIC ? HGS1_MAGIC : 0u;
     e.id = M.id;
@@ -209,6 +216,12 @@ static void state_rules(void) {
     R.setup_cases = 4;
     R.st4 = "stepComplete", R.st8 = "stepFailed", R.discard_state = ST_SF, R.sm_ref = "";
     R.instance = "component", R.bad_calls = 8;
+    for (t = 0; t < T_MAIN; t++) {
+        R.set_fn[t] = F_SET_R + t, R.get_fn[t] = F_GET_R + t;
+        R.set_name[t] = FN[F_SET_R + t].name, R.get_name[t] = FN[F_GET_R + t].name;
+    }
+    R.bool_size = sizeof(fmi2Boolean);
+    R.bool_of = bool_value;
 }
 
 /* ================================================================ the calls */
@@ -351,71 +364,25 @@ int h_simple(int k, int f) {
     return 1;
 }
 
-fmi2Boolean bool_value(unsigned sel) {
-    static const fmi2Boolean b[] = {fmi2False, fmi2True, fmi2True, fmi2False, 2, -1, 255};
-    return b[sel % 7];
-}
 
-/* vrs: value references; values: array of the type's C type (or NULL); null_vr / null_val: pass NULL */
-int h_set(int k, int type, size_t n, const fmi2ValueReference *vrs, const void *values, int null_vr,
-          int null_val) {
-    Slot *s = &g_slot[k];
-    static const int fns[4] = {F_SET_R, F_SET_I, F_SET_B, F_SET_S};
-    int expect_error, ok, bad_utf8, r;
-    Known vals[MAXN];
-    char what[200];
-    if (!s->live) return 0;
-    if (!null_val) host_as_known(type, n, values, sizeof(fmi2Boolean), vals);
-    expect_error = host_set_expect(s, fns[type], type, n, vrs, vals, null_vr, null_val, &bad_utf8);
-    host_describe(what, sizeof what, FN[fns[type]].name, k, n, NULL, type, vrs, vals, null_vr, null_val);
-    begin(s);
-    {
-        const fmi2ValueReference *v = null_vr ? NULL : vrs;
-        const void *x = null_val ? NULL : values;
-        switch (type) {
-        case T_REAL: r = A.SetReal(s->c, v, n, (const fmi2Real *)x); break;
-        case T_INTEGER: r = A.SetInteger(s->c, v, n, (const fmi2Integer *)x); break;
-        case T_BOOLEAN: r = A.SetBoolean(s->c, v, n, (const fmi2Boolean *)x); break;
-        default: r = A.SetString(s->c, v, n, (const fmi2String *)x); break;
-        }
-    }
-    if (bad_utf8 && r == fmi2Fatal) host_die("%s with a string that is not UTF-8 returned fmi2Fatal", what);
-    ok = check(s, fns[type], r, expect_error, what);
-    if (null_vr || null_val || !s->live) return ok;
-    host_remember(s, type, n, vrs, vals, ok);
-    return ok;
-}
-
-int h_get(int k, int type, size_t n, const fmi2ValueReference *vrs, int null_vr, int null_val) {
-    Slot *s = &g_slot[k];
-    static const int fns[4] = {F_GET_R, F_GET_I, F_GET_B, F_GET_S};
-    fmi2Real rv[MAXN];
-    fmi2Integer iv[MAXN];
-    fmi2Boolean bv[MAXN];
-    fmi2String sv[MAXN];
-    Known got[MAXN];
-    int expect_error = 0, ok, r;
-    size_t i;
-    char what[160];
-    if (!s->live || n > MAXN) return 0;
-    if (n > 0 && (null_vr || null_val)) expect_error = 1;
-    for (i = 0; i < n && !null_vr; i++)
-        if (host_var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
-    for (i = 0; i < MAXN; i++) rv[i] = 0, iv[i] = 0, bv[i] = 0, sv[i] = NULL;
-    host_describe(what, sizeof what, FN[fns[type]].name, k, n, NULL, type, vrs, NULL, null_vr, null_val);
-    begin(s);
+int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *x, size_t nv) {
+    (void)nv;
     switch (type) {
-    case T_REAL: r = A.GetReal(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : rv); break;
-    case T_INTEGER: r = A.GetInteger(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : iv); break;
-    case T_BOOLEAN: r = A.GetBoolean(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : bv); break;
-    default: r = A.GetString(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : sv); break;
+    case T_REAL: return A.SetReal(c, vrs, n, (const fmi2Real *)x);
+    case T_INTEGER: return A.SetInteger(c, vrs, n, (const fmi2Integer *)x);
+    case T_BOOLEAN: return A.SetBoolean(c, vrs, n, (const fmi2Boolean *)x);
+    default: return A.SetString(c, vrs, n, (const fmi2String *)x);
     }
-    ok = check(s, fns[type], r, expect_error, what);
-    if (!ok || null_vr || null_val) return ok;
-    host_as_known(type, n, type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
-                           : type == T_BOOLEAN ? (const void *)bv : (const void *)sv, sizeof(fmi2Boolean), got);
-    host_check_read(s, type, n, vrs, got, what, NULL);
-    return ok;
+}
+
+int api_get(void *c, int type, const uint32_t *vrs, size_t n, void *x, size_t nv) {
+    (void)nv;
+    switch (type) {
+    case T_REAL: return A.GetReal(c, vrs, n, (fmi2Real *)x);
+    case T_INTEGER: return A.GetInteger(c, vrs, n, (fmi2Integer *)x);
+    case T_BOOLEAN: return A.GetBoolean(c, vrs, n, (fmi2Boolean *)x);
+    default: return A.GetString(c, vrs, n, (fmi2String *)x);
+    }
 }
 
 int h_do_step(int k, double t, double h, int no_prior, int null_mode) {
@@ -548,32 +515,6 @@ const int engine_ops[] = {
     OP_STEP2, OP_STATUS, OP_DERIV, OP_CANCEL, OP_FAULT, OP_BAD, OP_VERSION, OP_BRING_UP};
 const int engine_nops = sizeof engine_ops / sizeof engine_ops[0];
 
-static void op_set(Reader *r, unsigned op, int k) {
-    int type;
-    size_t n, i;
-    fmi2ValueReference vrs[MAXN];
-    fmi2Real rv[MAXN];
-    fmi2Integer iv[MAXN];
-    fmi2Boolean bv[MAXN];
-    fmi2String sv[MAXN];
-    const void *values;
-    unsigned a = host_u8(r);
-    type = (int)(a & 3);
-    n = op == OP_SET2 ? 1 : 1 + (a >> 2) % MAXN; /* SET2: one value, the common case, cheap to reach */
-    for (i = 0; i < n; i++) {
-        const EVar *v;
-        vrs[i] = pick_vr(r, type);
-        v = host_var_of(type, vrs[i], NULL);
-        if (type == T_REAL) rv[i] = host_read_real(r, v);
-        else if (type == T_INTEGER) iv[i] = host_read_int(r, v);
-        else if (type == T_BOOLEAN) bv[i] = bool_value(host_u8(r));
-        else sv[i] = host_string_value(host_u8(r), v);
-    }
-    values = type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
-           : type == T_BOOLEAN ? (const void *)bv : (const void *)sv;
-    h_set(k, type, n, vrs, values, (a & 0xF0) == 0xF0, (a & 0xF0) == 0xE0);
-}
-
 int engine_op(Reader *r, unsigned op, int k) {
     Slot *s = &g_slot[k];
     unsigned a, b, c;
@@ -594,13 +535,8 @@ int engine_op(Reader *r, unsigned op, int k) {
         return 1;
     }
     case OP_ENTER: h_simple(k, F_ENTER); return 1;
-    case OP_GET:
-        a = host_u8(r);
-        n = (a >> 2) % (MAXN + 1);
-        for (i = 0; i < n; i++) vrs[i] = pick_vr(r, (int)(a & 3));
-        h_get(k, (int)(a & 3), n, vrs, (a & 0xC0) == 0xC0 && (a & 0x20), (a & 0xC0) == 0xC0 && !(a & 0x20));
-        return 1;
-    case OP_SET: case OP_SET2: op_set(r, op, k); return 1;
+    case OP_GET: host_op_get(r, k); return 1;
+    case OP_SET: case OP_SET2: host_op_set(r, op == OP_SET2, k); return 1;
     case OP_STATUS:
         a = host_u8(r);
         h_status(k, (int)(a % 5), (int)((a >> 3) % 5), (a & 0xE0) == 0xE0);

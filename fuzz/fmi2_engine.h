@@ -19,10 +19,6 @@ enum {
 
 int h_instantiate(int k, int name_mode, int type, int guid_mode, int res_mode, int cb_mode,
                   int visible, int logging);
-fmi2Boolean bool_value(unsigned sel);
-int h_set(int k, int type, size_t n, const fmi2ValueReference *vrs, const void *values, int null_vr,
-          int null_val);
-int h_get(int k, int type, size_t n, const fmi2ValueReference *vrs, int null_vr, int null_val);
 int h_status(int k, int which, int kind, int null_val);
 int h_derivatives(int k, int which, size_t n, const fmi2ValueReference *vrs, fmi2Integer order,
                   double value, int null_arr);

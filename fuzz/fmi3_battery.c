@@ -15,18 +15,6 @@ int h_init(int k, int tol_def, double tol, double start, int stop_def, double st
     return h_setup(k, tol_def, tol, start, stop_def, stop);
 }
 
-int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
-    static const uint8_t zero[8] = {0};
-    double x = host_real_value(sel, v, zero);
-    int32_t iv = host_int_value(sel, v, zero);
-    bool bv = (sel & 1) != 0;
-    fmi3String sv = host_string_value(sel, v);
-    return h_set(k, type, 1, &vr, type == T_REAL ? (const void *)&x : type == T_INTEGER ? (const void *)&iv
-                                 : type == T_BOOLEAN ? (const void *)&bv : (const void *)&sv, 0, 0, 0);
-}
-
-int h_get_n(int k, int type, size_t n, const uint32_t *vrs) { return h_get(k, type, n, vrs, 0, 0, 0); }
-
 void battery_call(int f, int si, const uint32_t *vr) {
     double x[2] = {1.0, 2.0};
     int32_t iv[1] = {1};

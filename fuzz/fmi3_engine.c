@@ -190,8 +190,11 @@ Rules R;
 /* fmi3_api.c's states are sealed in the envelope above; a buffer too small for a state is refused; an
  * accepted forged state is one the oracle cannot predict (check_unpredictable). */
 static void check_unpredictable(int k);
+static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, const char *what);
+static int bool_bit(unsigned byte);
 
 static void state_rules(void) {
+    int t;
     Envelope e = {0, ENV_HEADER, NULL, "{another FMU's token}", env_state};
     e.magic = M.state_magic == HGS3_MAGIC ? HGS3_MAGIC : 0u;
     e.id = M.id;
@@ -208,6 +211,12 @@ static void state_rules(void) {
     R.unpredictable = check_unpredictable;
     R.event = ST_EVENT, R.st4 = "eventMode", R.st8 = "stepMode", R.discard_any = 1;
     R.sm_ref = " (FMI 3.0 section 2.2.3)", R.instance = "instance", R.bad_calls = 9;
+    for (t = 0; t < T_MAIN; t++) R.set_fn[t] = F_SET, R.get_fn[t] = F_GET;
+    memcpy(R.set_name, (const char *[]){"fmi3SetFloat64", "fmi3SetInt32", "fmi3SetBoolean", "fmi3SetString"},
+           sizeof R.set_name);
+    memcpy(R.get_name, (const char *[]){"fmi3GetFloat64", "fmi3GetInt32", "fmi3GetBoolean", "fmi3GetString"},
+           sizeof R.get_name);
+    R.n_values = 1, R.bool_size = sizeof(fmi3Boolean), R.bool_of = bool_bit, R.check_read = check_read;
     /* the modes and capabilities this FMU has */
     if (!M.has_event_mode) FN[F_ENTER_EVENT].mask = FN[F_ENTER_STEP].mask = FN[F_UPDATE_DISCRETE].mask =
         FN[F_EVALUATE_DISCRETE].mask = 0;
@@ -344,74 +353,25 @@ static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, 
                  s->time);
 }
 
-/* the main types: vrs, values (array of the type's C type), nvalues_delta: nValues - nValueReferences */
-int h_set(int k, int type, size_t n, const fmi3ValueReference *vrs, const void *values, int null_vr,
-          int null_val, int nvalues_delta) {
-    Slot *s = &g_slot[k];
-    static const char *const names[T_MAIN] = {"fmi3SetFloat64", "fmi3SetInt32", "fmi3SetBoolean", "fmi3SetString"};
-    int expect_error, ok, bad_utf8;
-    size_t nv = (size_t)((long)n + nvalues_delta);
-    Known vals[MAXN];
-    fmi3Status r;
-    char what[200];
-    if (!s->live) return 0;
-    if (!null_val) host_as_known(type, n, values, sizeof(bool), vals);
-    expect_error = host_set_expect(s, F_SET, type, n, vrs, vals, null_vr, null_val, &bad_utf8);
-    if (nvalues_delta != 0) expect_error = 1; /* every variable is a scalar (the table has no dimensions) */
-    host_describe(what, sizeof what, names[type], k, n, &nv, type, vrs, vals, null_vr, null_val);
-    begin(s);
-    {
-        const fmi3ValueReference *v = null_vr ? NULL : vrs;
-        const void *x = null_val ? NULL : values;
-        switch (type) {
-        case T_REAL: r = A.SetFloat64(s->c, v, n, (const fmi3Float64 *)x, nv); break;
-        case T_INTEGER: r = A.SetInt32(s->c, v, n, (const fmi3Int32 *)x, nv); break;
-        case T_BOOLEAN: r = A.SetBoolean(s->c, v, n, (const fmi3Boolean *)x, nv); break;
-        default: r = A.SetString(s->c, v, n, (const fmi3String *)x, nv); break;
-        }
+int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *x, size_t nv) {
+    switch (type) {
+    case T_REAL: return A.SetFloat64(c, vrs, n, (const fmi3Float64 *)x, nv);
+    case T_INTEGER: return A.SetInt32(c, vrs, n, (const fmi3Int32 *)x, nv);
+    case T_BOOLEAN: return A.SetBoolean(c, vrs, n, (const fmi3Boolean *)x, nv);
+    default: return A.SetString(c, vrs, n, (const fmi3String *)x, nv);
     }
-    if (bad_utf8 && r == fmi3Fatal) host_die("%s with a string that is not UTF-8 returned fmi3Fatal", what);
-    ok = check(s, F_SET, r, expect_error, what);
-    if (null_vr || null_val || !s->live) return ok;
-    if (r == fmi3Discard) return ok; /* "in the same state as before the call": nothing was set */
-    host_remember(s, type, n, vrs, vals, ok);
-    return ok;
 }
 
-int h_get(int k, int type, size_t n, const fmi3ValueReference *vrs, int null_vr, int null_val,
-          int nvalues_delta) {
-    Slot *s = &g_slot[k];
-    static const char *const names[T_MAIN] = {"fmi3GetFloat64", "fmi3GetInt32", "fmi3GetBoolean", "fmi3GetString"};
-    double rv[MAXN + 2];
-    int32_t iv[MAXN + 2];
-    bool bv[MAXN + 2];
-    fmi3String sv[MAXN + 2];
-    Known got[MAXN];
-    int expect_error = 0, ok;
-    size_t i, nv = (size_t)((long)n + nvalues_delta);
-    fmi3Status r;
-    char what[160];
-    if (!s->live || n > MAXN || nv > MAXN + 2) return 0;
-    if (n > 0 && (null_vr || null_val)) expect_error = 1;
-    if (nvalues_delta != 0) expect_error = 1;
-    for (i = 0; i < n && !null_vr; i++)
-        if (host_var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
-    for (i = 0; i < MAXN + 2; i++) rv[i] = 0, iv[i] = 0, bv[i] = false, sv[i] = NULL;
-    host_describe(what, sizeof what, names[type], k, n, &nv, type, vrs, NULL, null_vr, null_val);
-    begin(s);
+int api_get(void *c, int type, const uint32_t *vrs, size_t n, void *x, size_t nv) {
     switch (type) {
-    case T_REAL: r = A.GetFloat64(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : rv, nv); break;
-    case T_INTEGER: r = A.GetInt32(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : iv, nv); break;
-    case T_BOOLEAN: r = A.GetBoolean(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : bv, nv); break;
-    default: r = A.GetString(s->c, null_vr ? NULL : vrs, n, null_val ? NULL : sv, nv); break;
+    case T_REAL: return A.GetFloat64(c, vrs, n, (fmi3Float64 *)x, nv);
+    case T_INTEGER: return A.GetInt32(c, vrs, n, (fmi3Int32 *)x, nv);
+    case T_BOOLEAN: return A.GetBoolean(c, vrs, n, (fmi3Boolean *)x, nv);
+    default: return A.GetString(c, vrs, n, (fmi3String *)x, nv);
     }
-    ok = check(s, F_GET, r, expect_error, what);
-    if (!ok || null_vr || null_val) return ok;
-    host_as_known(type, n, type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
-                           : type == T_BOOLEAN ? (const void *)bv : (const void *)sv, sizeof(bool), got);
-    host_check_read(s, type, n, vrs, got, what, check_read);
-    return ok;
 }
+
+static int bool_bit(unsigned byte) { return (byte & 1) != 0; }
 
 /* The other FMI 3.0 types (Float32 ... UInt64, Binary, Clock): every value reference must be one of a
  * variable of that type, else fmi3Error.  set: 1 setter, 0 getter. */
@@ -631,33 +591,6 @@ const int engine_ops[] = {
     OP_STEP2, OP_DERIV, OP_MODE, OP_UNSUPPORTED, OP_BAD, OP_VERSION, OP_BRING_UP};
 const int engine_nops = sizeof engine_ops / sizeof engine_ops[0];
 
-static void op_set(Reader *r, unsigned op, int k) {
-    int type, delta = 0;
-    size_t n, i;
-    fmi3ValueReference vrs[MAXN];
-    double rv[MAXN];
-    int32_t iv[MAXN];
-    bool bv[MAXN];
-    fmi3String sv[MAXN];
-    const void *values;
-    unsigned a = host_u8(r);
-    type = (int)(a & 3);
-    n = op == OP_SET2 ? 1 : 1 + (a >> 2) % MAXN;
-    for (i = 0; i < n; i++) {
-        const EVar *v;
-        vrs[i] = pick_vr(r, type);
-        v = host_var_of(type, vrs[i], NULL);
-        if (type == T_REAL) rv[i] = host_read_real(r, v);
-        else if (type == T_INTEGER) iv[i] = host_read_int(r, v);
-        else if (type == T_BOOLEAN) bv[i] = (host_u8(r) & 1) != 0;
-        else sv[i] = host_string_value(host_u8(r), v);
-    }
-    values = type == T_REAL ? (const void *)rv : type == T_INTEGER ? (const void *)iv
-           : type == T_BOOLEAN ? (const void *)bv : (const void *)sv;
-    if (op == OP_SET && (a & 0xF0) == 0xD0) delta = -1;
-    h_set(k, type, n, vrs, values, (a & 0xF0) == 0xF0, (a & 0xF0) == 0xE0, delta);
-}
-
 int engine_op(Reader *r, unsigned op, int k) {
     Slot *s = &g_slot[k];
     unsigned a, b, c, d;
@@ -679,15 +612,8 @@ int engine_op(Reader *r, unsigned op, int k) {
                       (int)((c >> 2) & 1), (int)(d & 1), (d & 0xF0) == 0xF0 ? 2 : 0, (int)(c & 1), (int)((c >> 1) & 1));
         return 1;
     }
-    case OP_GET:
-        a = host_u8(r);
-        n = (a >> 2) % (MAXN + 1);
-        for (i = 0; i < n; i++) vrs[i] = pick_vr(r, (int)(a & 3));
-        delta = (a & 0xC0) == 0x80 ? ((a & 0x20) ? 1 : -1) : 0;
-        if (n == 0) delta = 0; /* nValues with no value reference: not judged */
-        h_get(k, (int)(a & 3), n, vrs, (a & 0xC0) == 0xC0 && (a & 0x20), (a & 0xC0) == 0xC0 && !(a & 0x20), delta);
-        return 1;
-    case OP_SET: case OP_SET2: op_set(r, op, k); return 1;
+    case OP_GET: host_op_get(r, k); return 1;
+    case OP_SET: case OP_SET2: host_op_set(r, op == OP_SET2, k); return 1;
     case OP_OTHER: {
         int type;
         a = host_u8(r);

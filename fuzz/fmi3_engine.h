@@ -22,10 +22,6 @@ enum {
 int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, int cb_mode, int event_mode,
                   int early_return, int n_required, int visible, int logging);
 int h_update_discrete(int k, int null_arg);
-int h_set(int k, int type, size_t n, const fmi3ValueReference *vrs, const void *values, int null_vr,
-          int null_val, int nvalues_delta);
-int h_get(int k, int type, size_t n, const fmi3ValueReference *vrs, int null_vr, int null_val,
-          int nvalues_delta);
 int h_other(int k, int type, int set, size_t n, const fmi3ValueReference *vrs, int null_arr);
 int h_derivatives(int k, int which, size_t n, const fmi3ValueReference *vrs, int32_t order, double value,
                   int null_arr, int count_delta);

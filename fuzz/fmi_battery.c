@@ -11,6 +11,19 @@
 #include <math.h>
 #include <string.h>
 
+int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
+    static const uint8_t zero[8] = {0};
+    double x = host_real_value(sel, v, zero);
+    int32_t iv = host_int_value(sel, v, zero);
+    int bv;
+    const char *sv = host_string_value(sel, v);
+    const void *const values[4] = {&x, &iv, &bv, &sv};
+    host_put_bool(&bv, 0, R.bool_of(sel));
+    return h_set(k, type, 1, &vr, values[type], 0, 0, 0);
+}
+
+int h_get_n(int k, int type, size_t n, const uint32_t *vrs) { return h_get(k, type, n, vrs, 0, 0, 0); }
+
 int battery_state(int si) {
     const int states[5] = {ST_INST, ST_INIT, R.step, ST_TERM, ST_ERR};
     return states[si];

@@ -288,6 +288,13 @@ typedef struct {
     const char *sm_ref;    /* the section a state machine violation cites */
     const char *instance;  /* "component" (FMI 2.0) or "instance" (FMI 3.0), in messages */
     int bad_calls;         /* h_bad's calls: api_bad(c, fn) for fn < bad_calls */
+    int set_fn[4], get_fn[4];               /* Fn of the setter and getter of each main type */
+    const char *set_name[4], *get_name[4];  /* their names */
+    int n_values;                           /* the getters and setters take nValues (FMI 3.0) */
+    size_t bool_size;                       /* of fmi2Boolean / fmi3Boolean */
+    int (*bool_of)(unsigned byte);          /* the Boolean a selector byte gives (a hostile one in FMI 2.0) */
+    /* a getter's extra check of a value (NULL: none) */
+    void (*check_read)(const Slot *s, const EVar *v, int idx, const Known *got, const char *what);
 } Rules;
 
 extern Rules R;
@@ -340,6 +347,16 @@ int h_ser_size(int k, int j, int mode, size_t *out); /* 0 state j, 1 size NULL, 
 #define NULL_BUF 300000
 int h_serialize(int k, int j, int b, int delta);
 int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *raw, size_t nraw);
+/* set / get n values of a main type (values: an array of the version's C type; nv: nValues, FMI 3.0) */
+int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *values, size_t nv);
+int api_get(void *c, int type, const uint32_t *vrs, size_t n, void *values, size_t nv);
+/* set / get with the oracle: null_vr / null_val pass NULL; nvalues_delta: nValues - n (FMI 3.0) */
+int h_set(int k, int type, size_t n, const uint32_t *vrs, const void *values, int null_vr, int null_val,
+          int nvalues_delta);
+int h_get(int k, int type, size_t n, const uint32_t *vrs, int null_vr, int null_val, int nvalues_delta);
+void host_put_bool(void *values, size_t i, int b); /* values[i] of the version's Boolean type = b */
+void host_op_set(Reader *r, int one, int k);         /* the ops OP_SET (one 0) / OP_SET2 (one 1) */
+void host_op_get(Reader *r, int k);                  /* the op OP_GET */
 int api_bad(void *c, int fn, void **st); /* call fn of h_bad on c (*st: what fmi2GetFMUstate returned) */
 const char *fn_name(int f);
 const char *st_name(int st);

@@ -283,6 +283,60 @@ void host_check_read(const Slot *s, int type, size_t n, const uint32_t *vrs, con
     }
 }
 
+void host_put_bool(void *values, size_t i, int b) {
+    if (R.bool_size == 1) ((bool *)values)[i] = b != 0;
+    else ((int *)values)[i] = b;
+}
+
+int h_set(int k, int type, size_t n, const uint32_t *vrs, const void *values, int null_vr, int null_val,
+          int nvalues_delta) {
+    Slot *s = &g_slot[k];
+    int expect_error, ok, bad_utf8, r;
+    size_t nv = (size_t)((long)n + nvalues_delta);
+    Known vals[MAXN];
+    char what[200];
+    if (!s->live) return 0;
+    if (!null_val) host_as_known(type, n, values, R.bool_size, vals);
+    expect_error = host_set_expect(s, R.set_fn[type], type, n, vrs, vals, null_vr, null_val, &bad_utf8);
+    if (nvalues_delta != 0) expect_error = 1; /* every variable is a scalar (the table has no dimensions) */
+    host_describe(what, sizeof what, R.set_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, vals, null_vr,
+                  null_val);
+    begin(s);
+    r = api_set(s->c, type, null_vr ? NULL : vrs, n, null_val ? NULL : values, nv);
+    if (bad_utf8 && r == 4) host_die("%s with a string that is not UTF-8 returned %s", what, status_name(4));
+    ok = check(s, R.set_fn[type], r, expect_error, what);
+    if (null_vr || null_val || !s->live) return ok;
+    if (r == 2 && !R.discard_state) return ok; /* "in the same state as before the call": nothing was set */
+    host_remember(s, type, n, vrs, vals, ok);
+    return ok;
+}
+
+int h_get(int k, int type, size_t n, const uint32_t *vrs, int null_vr, int null_val, int nvalues_delta) {
+    Slot *s = &g_slot[k];
+    double rv[MAXN + 2] = {0};
+    int32_t iv[MAXN + 2] = {0};
+    int bv[MAXN + 2] = {0}; /* fmi2Boolean, or room for fmi3Boolean */
+    const char *sv[MAXN + 2] = {NULL};
+    void *const arrays[4] = {rv, iv, bv, sv};
+    Known got[MAXN];
+    int expect_error = n > 0 && (null_vr || null_val), ok;
+    size_t i, nv = (size_t)((long)n + nvalues_delta);
+    char what[160];
+    if (!s->live || n > MAXN || nv > MAXN + 2) return 0;
+    if (nvalues_delta != 0) expect_error = 1;
+    for (i = 0; i < n && !null_vr; i++)
+        if (host_var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
+    host_describe(what, sizeof what, R.get_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, NULL, null_vr,
+                  null_val);
+    begin(s);
+    ok = check(s, R.get_fn[type], api_get(s->c, type, null_vr ? NULL : vrs, n, null_val ? NULL : arrays[type], nv),
+               expect_error, what);
+    if (!ok || null_vr || null_val) return ok;
+    host_as_known(type, n, arrays[type], R.bool_size, got);
+    host_check_read(s, type, n, vrs, got, what, R.check_read);
+    return ok;
+}
+
 /* ================================================================ FMU states */
 static int free_state_slot(void) {
     int j;
@@ -584,6 +638,42 @@ uint32_t pick_vr(Reader *r, int type) {
     if (b < 240) return (uint32_t)(b - 225 + 1000);
     host_raw(r, x, 4);
     return (uint32_t)x[0] << 24 | (uint32_t)x[1] << 16 | (uint32_t)x[2] << 8 | x[3];
+}
+
+/* OP_SET / OP_SET2 (one: one value, the common case, cheap to reach) and OP_GET; fuzz/seeds.py mirrors them */
+void host_op_set(Reader *r, int one, int k) {
+    int type, delta = 0;
+    size_t n, i;
+    uint32_t vrs[MAXN];
+    double rv[MAXN];
+    int32_t iv[MAXN];
+    int bv[MAXN];
+    const char *sv[MAXN];
+    const void *const arrays[4] = {rv, iv, bv, sv};
+    unsigned a = host_u8(r);
+    type = (int)(a & 3);
+    n = one ? 1 : 1 + (a >> 2) % MAXN;
+    for (i = 0; i < n; i++) {
+        const EVar *v;
+        vrs[i] = pick_vr(r, type);
+        v = host_var_of(type, vrs[i], NULL);
+        if (type == T_REAL) rv[i] = host_read_real(r, v);
+        else if (type == T_INTEGER) iv[i] = host_read_int(r, v);
+        else if (type == T_BOOLEAN) host_put_bool(bv, i, R.bool_of(host_u8(r)));
+        else sv[i] = host_string_value(host_u8(r), v);
+    }
+    if (R.n_values && !one && (a & 0xF0) == 0xD0) delta = -1;
+    h_set(k, type, n, vrs, arrays[type], (a & 0xF0) == 0xF0, (a & 0xF0) == 0xE0, delta);
+}
+
+void host_op_get(Reader *r, int k) {
+    unsigned a = host_u8(r);
+    size_t n = (a >> 2) % (MAXN + 1), i;
+    uint32_t vrs[MAXN];
+    int delta = R.n_values && (a & 0xC0) == 0x80 ? ((a & 0x20) ? 1 : -1) : 0;
+    for (i = 0; i < n; i++) vrs[i] = pick_vr(r, (int)(a & 3));
+    if (n == 0) delta = 0; /* nValues with no value reference: not judged */
+    h_get(k, (int)(a & 3), n, vrs, (a & 0xC0) == 0xC0 && (a & 0x20), (a & 0xC0) == 0xC0 && !(a & 0x20), delta);
 }
 
 static void run_state_op(Reader *r, unsigned op, int k) {
