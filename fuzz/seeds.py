@@ -274,29 +274,11 @@ def other3(k, type_name, setter, vars_, null_arr=False):
     return bytes([OP3_OTHER, k, a, b] + list(vars_))
 
 
-def get_state3(k=0, j=0):
-    return bytes([OP3_GET_STATE, k, j])
-
-
-def set_state3(k=0, j=0):
-    return bytes([OP3_SET_STATE, k, j])
-
-
-def free_state3(k=0, j=0):
-    return bytes([OP3_FREE_STATE, k, j])
-
-
-def serialize3(k=0, j=0, blob=0, d=0):
-    """d as serialize() for FMI 2.0, and 250-252: serializedState NULL."""
-    return bytes([OP3_SERIALIZE, k, j | (blob << 2), d])
-
-
-def deserialize3(k=0, blob=0, mutation=0, arg=0, x=0, raw=b""):
-    """mutation as for FMI 2.0, and 13: the time in the envelope forged (arg % 4: NaN, inf, -inf, 1e300)."""
-    out = bytes([OP3_DESERIALIZE, k, blob, mutation, arg & 0xFF, arg >> 8, x])
-    if mutation == 3:
-        out += bytes([len(raw) // 2]) + raw[: 2 * (len(raw) // 2)]
-    return out
+# the FMU-state ops have the numbers and argument bytes of FMI 2.0 (serialize3's d also 250-252: serializedState
+# NULL; deserialize3's mutation also 13: the envelope's time NaN, inf, -inf or 1e300 by arg % 4)
+assert (OP3_GET_STATE, OP3_SET_STATE, OP3_FREE_STATE, OP3_SERIALIZE, OP3_DESERIALIZE) == (
+    OP_GET_STATE, OP_SET_STATE, OP_FREE_STATE, OP_SERIALIZE, OP_DESERIALIZE)
+get_state3, set_state3, free_state3, serialize3, deserialize3 = get_state, set_state, free_state, serialize, deserialize
 
 
 def deriv3(k=0, which=0, vars_=(), order=1, value_sel=R_ONE, null_arr=False, count_delta=False):
