@@ -21,24 +21,17 @@ static void initialize(int k) {
 }
 
 void battery_call(int f, int si, const uint32_t *vr) {
-    fmi2Real x[2] = {1.0, 2.0};
-    fmi2Integer iv[1] = {1};
-    fmi2Boolean bv[1] = {fmi2True};
-    fmi2String sv[1] = {"s"};
     (void)si;
+    if ((f >= 5 && f <= 14) || (f >= 25 && f <= 28)) {
+        battery_main_call(f < 25 ? f - 5 : f - 15, vr);
+        return;
+    }
     switch (f) {
     case 0: h_setup(0, 1, 1e-6, 0.0, 1, 1.0); break;
     case 1: h_simple(0, F_ENTER); break;
     case 2: h_simple(0, F_EXIT); break;
     case 3: h_simple(0, F_TERMINATE); break;
     case 4: h_simple(0, F_RESET); break;
-    case 5: case 6: case 7: case 8: h_get(0, f - 5, 2, vr, 0, 0, 0); break;
-    case 9: h_set(0, T_REAL, 2, vr, x, 0, 0, 0); break;
-    case 10: h_set(0, T_INTEGER, 1, vr, iv, 0, 0, 0); break;
-    case 11: h_set(0, T_BOOLEAN, 1, vr, bv, 0, 0, 0); break;
-    case 12: h_set(0, T_STRING, 1, vr, sv, 0, 0, 0); break;
-    case 13: h_get_state(0, 0, 0); h_set_state(0, 0, 0); h_free_state(0, 0, 0); break;
-    case 14: h_get_state(0, 0, 0); h_serialize(0, 0, 0, 0); h_deserialize(0, 0, 0, 0, 0, NULL, 0); break;
     case 15: h_do_step(0, 0.0, 1e-3, 0, 0); break;
     case 16: h_simple(0, F_CANCEL); break;
     case 17: case 18: case 19: case 20: case 21:
@@ -49,10 +42,6 @@ void battery_call(int f, int si, const uint32_t *vr) {
     case 22: h_derivatives(0, 0, 1, vr, 1, 1.0, 0); break;
     case 23: h_derivatives(0, 1, 1, vr, 1, 1.0, 0); break;
     case 24: h_derivatives(0, 2, 1, vr, 1, 0.0, 0); break;
-    case 25: h_debug(0, 1, 1); h_debug(0, 0, 2); break;
-    case 26: h_get(0, T_REAL, 1, vr, 1, 0, 0); h_set(0, T_REAL, 1, vr, x, 0, 1, 0); break;
-    case 27: h_get_state(0, 0, 1); h_set_state(0, 0, 1); h_free_state(0, 0, 1); break;
-    case 28: h_free_state(0, 0, 2); h_set_state(0, 1, 2); h_free_state(0, 1, 3); break;
     default: h_version(); break;
     }
 }

@@ -17,21 +17,14 @@ int h_init(int k, int tol_def, double tol, double start, int stop_def, double st
 
 void battery_call(int f, int si, const uint32_t *vr) {
     double x[2] = {1.0, 2.0};
-    int32_t iv[1] = {1};
-    bool bv[1] = {true};
-    fmi3String sv[1] = {"s"};
     switch (f) {
     case 0: h_setup(0, 1, 1e-6, 0.0, 1, 1.0); break;
     case 1: h_simple(0, F_EXIT); break;
     case 2: h_simple(0, F_TERMINATE); break;
     case 3: h_simple(0, F_RESET); break;
-    case 4: case 5: case 6: case 7: h_get(0, f - 4, 2, vr, 0, 0, 0); break;
-    case 8: h_set(0, T_REAL, 2, vr, x, 0, 0, 0); break;
-    case 9: h_set(0, T_INTEGER, 1, vr, iv, 0, 0, 0); break;
-    case 10: h_set(0, T_BOOLEAN, 1, vr, bv, 0, 0, 0); break;
-    case 11: h_set(0, T_STRING, 1, vr, sv, 0, 0, 0); break;
-    case 12: h_get_state(0, 0, 0); h_set_state(0, 0, 0); h_free_state(0, 0, 0); break;
-    case 13: h_get_state(0, 0, 0); h_serialize(0, 0, 0, 0); h_deserialize(0, 0, 0, 0, 0, NULL, 0); break;
+    case 4: case 5: case 6: case 7: case 8: case 9: case 10: case 11: case 12: case 13:
+        battery_main_call(f - 4, vr);
+        break;
     case 14: h_do_step(0, 0.0, 1e-3, 0, 0); break;
     case 15: h_do_step(0, 0.0, 1e-3, 1, 1 + (int)(si % 4)); break;
     case 16: h_simple(0, F_ENTER_EVENT); break;
@@ -43,11 +36,9 @@ void battery_call(int f, int si, const uint32_t *vr) {
     case 22: h_derivatives(0, 0, 2, vr, 1, 1.0, 0, 0); break;
     case 23: h_derivatives(0, 1, 2, vr, 1, 1.0, 0, 0); break;
     case 24: h_derivatives(0, 2, 1, vr, 1, 0.0, 0, 0); break;
-    case 25: h_debug(0, 1, 1); h_debug(0, 0, 2); break;
-    case 26: h_get(0, T_REAL, 1, vr, 1, 0, 0); h_set(0, T_REAL, 1, vr, x, 0, 1, 0); break;
+    case 25: case 26: battery_main_call(f - 15, vr); break;
     case 27: h_get(0, T_REAL, 1, vr, 0, 0, 1); h_set(0, T_REAL, 2, vr, x, 0, 0, -1); break;
-    case 28: h_get_state(0, 0, 1); h_set_state(0, 0, 1); h_free_state(0, 0, 1); break;
-    case 29: h_free_state(0, 0, 2); h_set_state(0, 1, 2); h_free_state(0, 1, 3); break;
+    case 28: case 29: battery_main_call(f - 16, vr); break;
     case 30: h_debug(0, 1, 3); break;
     case 31: h_debug(0, 1, 4); break;
     case 32: h_other(0, VT_F32 + si, 0, 1, vr, 0); h_other(0, VT_U64 - si, 1, 1, vr, 0); break;

@@ -24,6 +24,25 @@ int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
 
 int h_get_n(int k, int type, size_t n, const uint32_t *vrs) { return h_get(k, type, n, vrs, 0, 0, 0); }
 
+/* The calls both versions have, in battery_call: g 0-3 get, 4-7 set the main types; 8 an FMU state got, set
+ * and freed, 9 serialized and deserialized; 10 debug logging; 11 NULL arrays; 12 NULL and 13 foreign states. */
+void battery_main_call(int g, const uint32_t *vr) {
+    double x[2] = {1.0, 2.0};
+    int32_t iv[1] = {1};
+    int bv[1];
+    const char *sv[1] = {"s"};
+    const void *const values[4] = {x, iv, bv, sv};
+    host_put_bool(bv, 0, 1);
+    if (g < 4) h_get(0, g, 2, vr, 0, 0, 0);
+    else if (g < 8) h_set(0, g - 4, g == 4 ? 2 : 1, vr, values[g - 4], 0, 0, 0);
+    else if (g == 8) h_get_state(0, 0, 0), h_set_state(0, 0, 0), h_free_state(0, 0, 0);
+    else if (g == 9) h_get_state(0, 0, 0), h_serialize(0, 0, 0, 0), h_deserialize(0, 0, 0, 0, 0, NULL, 0);
+    else if (g == 10) h_debug(0, 1, 1), h_debug(0, 0, 2);
+    else if (g == 11) h_get(0, T_REAL, 1, vr, 1, 0, 0), h_set(0, T_REAL, 1, vr, x, 0, 1, 0);
+    else if (g == 12) h_get_state(0, 0, 1), h_set_state(0, 0, 1), h_free_state(0, 0, 1);
+    else h_free_state(0, 0, 2), h_set_state(0, 1, 2), h_free_state(0, 1, 3);
+}
+
 int battery_state(int si) {
     const int states[5] = {ST_INST, ST_INIT, R.step, ST_TERM, ST_ERR};
     return states[si];

@@ -391,6 +391,7 @@ void host_drop_states(int free_odd_only); /* the end of a sequence: states, inst
 int battery_state(int si);  /* instantiated, initializationMode, stepping, terminated, error (si 0-4) */
 int bring_up(int k, int to); /* a new instance in oracle state `to` (0: it did not get there) */
 void battery_side_by_side(int t_zero); /* instances side by side (t_zero: the last step at 0, not t_next) */
+void battery_main_call(int g, const uint32_t *vr); /* the calls both versions have, g 0-13 */
 void battery_bad(void);                /* NULL and foreign instances, fmi*GetVersion */
 
 /* ---------------------------------------------------------------- the decoder */
