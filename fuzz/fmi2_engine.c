@@ -222,6 +222,7 @@ static void state_rules(void) {
     }
     R.bool_size = sizeof(fmi2Boolean);
     R.bool_of = bool_value;
+    R.setup_fn = F_SETUP;
 }
 
 /* ================================================================ the calls */
@@ -313,57 +314,25 @@ int h_instantiate(int k, int name_mode, int type, int guid_mode, int res_mode, i
     return host_instance_up(k, c, name_mode);
 }
 
-int h_setup(int k, int tol_def, double tol, double start, int stop_def, double stop) {
-    Slot *s = &g_slot[k];
-    int expect_error, ok;
-    char what[160];
-    if (!s->live) return 0;
-    expect_error = !isfinite(start) || (tol_def && !isfinite(tol)) ||
-                   (stop_def && (!isfinite(stop) || stop < start));
-    snprintf(what, sizeof what, "fmi2SetupExperiment(slot %d, tol %d %g, start %g, stop %d %g)", k, tol_def,
-             tol, start, stop_def, stop);
-    begin(s);
-    ok = check(s, F_SETUP, A.SetupExperiment(s->c, tol_def ? fmi2True : fmi2False, tol, start,
-                                              stop_def ? fmi2True : fmi2False, stop), expect_error, what);
-    if (ok) {
-        s->stop_defined = stop_def;
-        s->stop = stop;
-        s->t_next = start;
-    }
-    return ok;
+int api_setup(void *c, int tol_def, double tol, double start, int stop_def, double stop) {
+    return A.SetupExperiment(c, tol_def ? fmi2True : fmi2False, tol, start, stop_def ? fmi2True : fmi2False, stop);
 }
 
-int h_simple(int k, int f) {
-    Slot *s = &g_slot[k];
-    int r;
-    char what[96];
-    if (!s->live) return 0;
-    snprintf(what, sizeof what, "%s(slot %d)", FN[f].name, k);
-    begin(s);
+int api_simple(void *c, int f) {
     switch (f) {
-    case F_ENTER: r = A.EnterInitializationMode(s->c); break;
-    case F_EXIT: r = A.ExitInitializationMode(s->c); break;
-    case F_TERMINATE: r = A.Terminate(s->c); break;
-    case F_RESET: r = A.Reset(s->c); break;
-    case F_CANCEL: r = A.CancelStep(s->c); break;
-    default: host_die("h_simple: %d", (int)f); return 0;
+    case F_ENTER: return A.EnterInitializationMode(c);
+    case F_EXIT: return A.ExitInitializationMode(c);
+    case F_TERMINATE: return A.Terminate(c);
+    case F_RESET: return A.Reset(c);
+    case F_CANCEL: return A.CancelStep(c);
+    default: host_die("h_simple: %d", f);
     }
-    if (!check(s, f, r, 0, what)) return 0;
-    switch (f) {
-    case F_ENTER: s->state = ST_INIT; break;
-    case F_EXIT: s->state = ST_SC; break;
-    case F_TERMINATE: s->state = ST_TERM; break;
-    case F_RESET:
-        s->state = ST_INST;
-        s->stop_defined = 0;
-        s->t_next = 0.0;
-        host_known_clear(s->known, M.nvars); /* values are back to their start values */
-        break;
-    default: break;
-    }
-    return 1;
 }
 
+void api_after(int k, int f) {
+    if (f == F_ENTER) g_slot[k].state = ST_INIT;
+    if (f == F_EXIT) g_slot[k].state = ST_SC;
+}
 
 int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *x, size_t nv) {
     (void)nv;

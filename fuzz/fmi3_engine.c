@@ -216,6 +216,7 @@ static void state_rules(void) {
            sizeof R.set_name);
     memcpy(R.get_name, (const char *[]){"fmi3GetFloat64", "fmi3GetInt32", "fmi3GetBoolean", "fmi3GetString"},
            sizeof R.get_name);
+    R.setup_fn = F_ENTER_INIT, R.setup_state = ST_INIT;
     R.n_values = 1, R.bool_size = sizeof(fmi3Boolean), R.bool_of = bool_bit, R.check_read = check_read;
     /* the modes and capabilities this FMU has */
     if (!M.has_event_mode) FN[F_ENTER_EVENT].mask = FN[F_ENTER_STEP].mask = FN[F_UPDATE_DISCRETE].mask =
@@ -272,63 +273,30 @@ int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, 
     return 1;
 }
 
-int h_setup(int k, int tol_def, double tol, double start, int stop_def, double stop) {
-    Slot *s = &g_slot[k];
-    int expect_error, ok;
-    char what[160];
-    if (!s->live) return 0;
-    expect_error = !isfinite(start) || (tol_def && !isfinite(tol)) || (stop_def && (!isfinite(stop) || stop < start));
-    snprintf(what, sizeof what, "fmi3EnterInitializationMode(slot %d, tol %d %g, start %g, stop %d %g)", k, tol_def,
-             tol, start, stop_def, stop);
-    begin(s);
-    ok = check(s, F_ENTER_INIT, A.EnterInitializationMode(s->c, tol_def ? true : false, tol, start,
-                                                          stop_def ? true : false, stop), expect_error, what);
-    if (ok) {
-        s->state = ST_INIT;
-        s->stop_defined = stop_def;
-        s->stop = stop;
-        s->t_next = start;
-        s->time = start;
-        s->time_known = 1;
-    }
-    return ok;
+int api_setup(void *c, int tol_def, double tol, double start, int stop_def, double stop) {
+    return A.EnterInitializationMode(c, tol_def ? true : false, tol, start, stop_def ? true : false, stop);
 }
 
-int h_simple(int k, int f) {
+int api_simple(void *c, int f) {
+    switch (f) {
+    case F_EXIT: return A.ExitInitializationMode(c);
+    case F_ENTER_EVENT: return A.EnterEventMode(c);
+    case F_ENTER_STEP: return A.EnterStepMode(c);
+    case F_EVALUATE_DISCRETE: return A.EvaluateDiscreteStates(c);
+    case F_ENTER_CONF: return A.EnterConfigurationMode(c);
+    case F_EXIT_CONF: return A.ExitConfigurationMode(c);
+    case F_TERMINATE: return A.Terminate(c);
+    case F_RESET: return A.Reset(c);
+    default: host_die("h_simple: %d", f);
+    }
+}
+
+void api_after(int k, int f) {
     Slot *s = &g_slot[k];
-    fmi3Status r;
-    char what[96];
-    if (!s->live) return 0;
-    snprintf(what, sizeof what, "%s(slot %d)", FN[f].name, k);
-    begin(s);
-    switch (f) {
-    case F_EXIT: r = A.ExitInitializationMode(s->c); break;
-    case F_ENTER_EVENT: r = A.EnterEventMode(s->c); break;
-    case F_ENTER_STEP: r = A.EnterStepMode(s->c); break;
-    case F_EVALUATE_DISCRETE: r = A.EvaluateDiscreteStates(s->c); break;
-    case F_ENTER_CONF: r = A.EnterConfigurationMode(s->c); break;
-    case F_EXIT_CONF: r = A.ExitConfigurationMode(s->c); break;
-    case F_TERMINATE: r = A.Terminate(s->c); break;
-    case F_RESET: r = A.Reset(s->c); break;
-    default: host_die("h_simple: %d", (int)f); return 0;
-    }
-    if (!check(s, f, r, 0, what)) return 0;
-    switch (f) {
-    case F_EXIT: s->state = s->event_mode ? ST_EVENT : ST_STEP; break;
-    case F_ENTER_EVENT: s->state = ST_EVENT; break;
-    case F_ENTER_STEP: s->state = ST_STEP; break;
-    case F_ENTER_CONF: h_free_instance(k); break; /* configuration mode is not driven */
-    case F_TERMINATE: s->state = ST_TERM; break;
-    case F_RESET:
-        s->state = ST_INST;
-        s->stop_defined = 0;
-        s->t_next = 0.0;
-        s->time_known = 0;
-        host_known_clear(s->known, M.nvars); /* values are back to their start values */
-        break;
-    default: break;
-    }
-    return 1;
+    if (f == F_EXIT) s->state = s->event_mode ? ST_EVENT : ST_STEP;
+    if (f == F_ENTER_EVENT) s->state = ST_EVENT;
+    if (f == F_ENTER_STEP) s->state = ST_STEP;
+    if (f == F_ENTER_CONF) h_free_instance(k); /* configuration mode is not driven */
 }
 
 int h_update_discrete(int k, int null_arg) {
@@ -595,7 +563,6 @@ int engine_op(Reader *r, unsigned op, int k) {
     Slot *s = &g_slot[k];
     unsigned a, b, c, d;
     size_t n, i;
-    int delta;
     fmi3ValueReference vrs[MAXN];
     switch (op) {
     case OP_INSTANTIATE: {

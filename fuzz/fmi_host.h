@@ -291,6 +291,7 @@ typedef struct {
     int set_fn[4], get_fn[4];               /* Fn of the setter and getter of each main type */
     const char *set_name[4], *get_name[4];  /* their names */
     int n_values;                           /* the getters and setters take nValues (FMI 3.0) */
+    int setup_fn, setup_state;              /* h_setup's Fn and the state it leads to (0: the same) */
     size_t bool_size;                       /* of fmi2Boolean / fmi3Boolean */
     int (*bool_of)(unsigned byte);          /* the Boolean a selector byte gives (a hostile one in FMI 2.0) */
     /* a getter's extra check of a value (NULL: none) */
@@ -357,6 +358,9 @@ int h_get(int k, int type, size_t n, const uint32_t *vrs, int null_vr, int null_
 void host_put_bool(void *values, size_t i, int b); /* values[i] of the version's Boolean type = b */
 void host_op_set(Reader *r, int one, int k);         /* the ops OP_SET (one 0) / OP_SET2 (one 1) */
 void host_op_get(Reader *r, int k);                  /* the op OP_GET */
+int api_setup(void *c, int tol_def, double tol, double start, int stop_def, double stop);
+int api_simple(void *c, int f);  /* the call f of one instance argument (h_simple) */
+void api_after(int k, int f);    /* the oracle's transition after api_simple(f) succeeded (not terminate, reset) */
 int api_bad(void *c, int fn, void **st); /* call fn of h_bad on c (*st: what fmi2GetFMUstate returned) */
 const char *fn_name(int f);
 const char *st_name(int st);

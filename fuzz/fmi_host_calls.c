@@ -174,6 +174,50 @@ int h_debug(int k, int on, int ncat_mode) {
     return check(s, F_DEBUG, api_set_debug(s->c, on, n, ncat_mode % 5 == 4 ? NULL : cats), expect_error, what);
 }
 
+/* FMI 2.0's fmi2SetupExperiment, FMI 3.0's fmi3EnterInitializationMode (R.setup_fn) */
+int h_setup(int k, int tol_def, double tol, double start, int stop_def, double stop) {
+    Slot *s = &g_slot[k];
+    int expect_error, ok;
+    char what[160];
+    if (!s->live) return 0;
+    expect_error = !isfinite(start) || (tol_def && !isfinite(tol)) || (stop_def && (!isfinite(stop) || stop < start));
+    snprintf(what, sizeof what, "%s(slot %d, tol %d %g, start %g, stop %d %g)", fn_name(R.setup_fn), k, tol_def,
+             tol, start, stop_def, stop);
+    begin(s);
+    ok = check(s, R.setup_fn, api_setup(s->c, tol_def, tol, start, stop_def, stop), expect_error, what);
+    if (ok) {
+        if (R.setup_state) s->state = R.setup_state;
+        s->stop_defined = stop_def;
+        s->stop = stop;
+        s->t_next = start;
+        s->time = start;
+        s->time_known = 1;
+    }
+    return ok;
+}
+
+/* the calls of one instance argument (api_simple); the engine's own transitions are api_after's */
+int h_simple(int k, int f) {
+    Slot *s = &g_slot[k];
+    char what[96];
+    if (!s->live) return 0;
+    snprintf(what, sizeof what, "%s(slot %d)", fn_name(f), k);
+    begin(s);
+    if (!check(s, f, api_simple(s->c, f), 0, what)) return 0;
+    if (f == F_TERMINATE) {
+        s->state = ST_TERM;
+    } else if (f == F_RESET) {
+        s->state = ST_INST;
+        s->stop_defined = 0;
+        s->t_next = 0.0;
+        s->time_known = 0;
+        host_known_clear(s->known, M.nvars); /* values are back to their start values */
+    } else {
+        api_after(k, f);
+    }
+    return 1;
+}
+
 /* ================================================================ values set and read */
 void host_as_known(int type, size_t n, const void *values, size_t bool_size, Known *out) {
     size_t i;
