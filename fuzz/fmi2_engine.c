@@ -30,17 +30,12 @@
 const char engine_tag[] = "fmi2";
 
 /* ================================================================ the API of the FMU */
-#define FMI2_FUNCTIONS(X)                                                                                   \
-    X(GetTypesPlatform) X(GetVersion) X(SetDebugLogging) X(Instantiate) X(FreeInstance) X(SetupExperiment) \
-    X(EnterInitializationMode) X(ExitInitializationMode) X(Terminate) X(Reset) X(GetReal) X(GetInteger)    \
-    X(GetBoolean) X(GetString) X(SetReal) X(SetInteger) X(SetBoolean) X(SetString) X(GetFMUstate)          \
-    X(SetFMUstate) X(FreeFMUstate) X(SerializedFMUstateSize) X(SerializeFMUstate) X(DeSerializeFMUstate)   \
-    X(GetDirectionalDerivative) X(SetRealInputDerivatives) X(GetRealOutputDerivatives) X(DoStep)           \
-    X(CancelStep) X(GetStatus) X(GetRealStatus) X(GetIntegerStatus) X(GetBooleanStatus) X(GetStringStatus)
-
-#define MEMBER(f) fmi2##f##TYPE *f;
-static struct { FMI2_FUNCTIONS(MEMBER) } A;
+#define MEMBER(f, mask) fmi2##f##TYPE *f;
+static struct { FMI2_FUNCTIONS(MEMBER) FMI2_HOST_FUNCTIONS(MEMBER) } A;
 #undef MEMBER
+#define MASK(f, mask) MASK_##f = (mask),
+enum { FMI2_FUNCTIONS(MASK) FMI2_HOST_FUNCTIONS(MASK) };
+#undef MASK
 
 /* The stub's control interface (fuzz/stub_fmi2.c); NULL members when the inner is not the stub. */
 static struct {
@@ -77,8 +72,8 @@ void engine_load(const char *target_dir) {
     }
     g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
     if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
-#define RESOLVE(f) resolve(g_fmu_handle, "fmi2" #f, &A.f);
-    FMI2_FUNCTIONS(RESOLVE)
+#define RESOLVE(f, mask) resolve(g_fmu_handle, "fmi2" #f, &A.f);
+    FMI2_FUNCTIONS(RESOLVE) FMI2_HOST_FUNCTIONS(RESOLVE)
 #undef RESOLVE
     snprintf(g_inner_path, sizeof g_inner_path, "%s/binaries/linux64/%s_pythonfmu.so", M.dir, M.identifier);
     if (M.stub) {
@@ -131,43 +126,23 @@ int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {
 }
 
 /* ================================================================ the oracle */
-#define GETTABLE (ST_INIT | ST_SC | ST_SF | ST_TERM | ST_ERR)
-#define SETTABLE (ST_INST | ST_INIT | ST_SC)
-#define STATUS_STATES (ST_SC | ST_SF | ST_TERM)
+/* name, mask (FMI2_FUNCTIONS), may it return fmi2Discard (FMI 2.0 section 2.1.3) */
+#define ROW(F, f, discard) [F] = {"fmi2" #f, MASK_##f, discard}
 FnInfo FN[F_N] = {
-    [F_INSTANTIATE] = {"fmi2Instantiate", 0, 0},
-    [F_FREE] = {"fmi2FreeInstance", ST_LIVE | ST_FATAL, 0},
-    [F_DEBUG] = {"fmi2SetDebugLogging", ST_LIVE, 0},
-    [F_SETUP] = {"fmi2SetupExperiment", ST_INST, 0},
-    [F_ENTER] = {"fmi2EnterInitializationMode", ST_INST, 0},
-    [F_EXIT] = {"fmi2ExitInitializationMode", ST_INIT, 0},
-    [F_TERMINATE] = {"fmi2Terminate", ST_SC | ST_SF, 0},
-    [F_RESET] = {"fmi2Reset", ST_LIVE, 0},
-    [F_GET_R] = {"fmi2GetReal", GETTABLE, 0},
-    [F_GET_I] = {"fmi2GetInteger", GETTABLE, 0},
-    [F_GET_B] = {"fmi2GetBoolean", GETTABLE, 0},
-    [F_GET_S] = {"fmi2GetString", GETTABLE, 0},
-    [F_SET_R] = {"fmi2SetReal", SETTABLE, 1},
-    [F_SET_I] = {"fmi2SetInteger", SETTABLE, 1},
-    [F_SET_B] = {"fmi2SetBoolean", SETTABLE, 1},
-    [F_SET_S] = {"fmi2SetString", SETTABLE, 1},
-    [F_GET_STATE] = {"fmi2GetFMUstate", ST_LIVE, 0},
-    [F_SET_STATE] = {"fmi2SetFMUstate", ST_LIVE, 0},
-    [F_FREE_STATE] = {"fmi2FreeFMUstate", ST_LIVE, 0},
-    [F_SER_SIZE] = {"fmi2SerializedFMUstateSize", ST_LIVE, 0},
-    [F_SER] = {"fmi2SerializeFMUstate", ST_LIVE, 0},
-    [F_DESER] = {"fmi2DeSerializeFMUstate", ST_LIVE, 0},
-    [F_DIR_DER] = {"fmi2GetDirectionalDerivative", GETTABLE, 0},
-    [F_SET_IN_DER] = {"fmi2SetRealInputDerivatives", SETTABLE, 0},
-    [F_GET_OUT_DER] = {"fmi2GetRealOutputDerivatives", ST_SC | ST_SF | ST_TERM | ST_ERR, 0},
-    [F_DO_STEP] = {"fmi2DoStep", ST_SC, 1},
-    [F_CANCEL] = {"fmi2CancelStep", 0, 0}, /* stepInProgress only: never reached (no asynchronous steps) */
-    [F_STATUS] = {"fmi2GetStatus", STATUS_STATES, 1},
-    [F_STATUS_R] = {"fmi2GetRealStatus", STATUS_STATES, 1},
-    [F_STATUS_I] = {"fmi2GetIntegerStatus", STATUS_STATES, 1},
-    [F_STATUS_B] = {"fmi2GetBooleanStatus", STATUS_STATES, 1},
-    [F_STATUS_S] = {"fmi2GetStringStatus", STATUS_STATES, 1},
+    ROW(F_INSTANTIATE, Instantiate, 0), ROW(F_FREE, FreeInstance, 0), ROW(F_DEBUG, SetDebugLogging, 0),
+    ROW(F_SETUP, SetupExperiment, 0), ROW(F_ENTER, EnterInitializationMode, 0),
+    ROW(F_EXIT, ExitInitializationMode, 0), ROW(F_TERMINATE, Terminate, 0), ROW(F_RESET, Reset, 0),
+    ROW(F_GET_R, GetReal, 0), ROW(F_GET_I, GetInteger, 0), ROW(F_GET_B, GetBoolean, 0), ROW(F_GET_S, GetString, 0),
+    ROW(F_SET_R, SetReal, 1), ROW(F_SET_I, SetInteger, 1), ROW(F_SET_B, SetBoolean, 1), ROW(F_SET_S, SetString, 1),
+    ROW(F_GET_STATE, GetFMUstate, 0), ROW(F_SET_STATE, SetFMUstate, 0), ROW(F_FREE_STATE, FreeFMUstate, 0),
+    ROW(F_SER_SIZE, SerializedFMUstateSize, 0), ROW(F_SER, SerializeFMUstate, 0),
+    ROW(F_DESER, DeSerializeFMUstate, 0), ROW(F_DIR_DER, GetDirectionalDerivative, 0),
+    ROW(F_SET_IN_DER, SetRealInputDerivatives, 0), ROW(F_GET_OUT_DER, GetRealOutputDerivatives, 0),
+    ROW(F_DO_STEP, DoStep, 1), ROW(F_CANCEL, CancelStep, 0), /* stepInProgress only: no asynchronous steps */
+    ROW(F_STATUS, GetStatus, 1), ROW(F_STATUS_R, GetRealStatus, 1), ROW(F_STATUS_I, GetIntegerStatus, 1),
+    ROW(F_STATUS_B, GetBooleanStatus, 1), ROW(F_STATUS_S, GetStringStatus, 1),
 };
+#undef ROW
 
 const char *fn_name(int f) { return FN[f].name; }
 
