@@ -126,39 +126,31 @@ static void host_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3Stri
 /* ================================================================ the oracle */
 #define GETTABLE (ST_INIT | ST_EVENT | ST_STEP | ST_TERM | ST_ERR)
 #define SETTABLE (ST_INST | ST_INIT | ST_EVENT | ST_STEP)
+/* name and the states where the call is allowed; fmi3Discard may come from any */
+#define ROW(F, name, mask) [F] = {name, mask, 1}
 FnInfo FN[F_N] = {
-    [F_INSTANTIATE] = {"fmi3InstantiateCoSimulation", 0},
-    [F_FREE] = {"fmi3FreeInstance", ST_LIVE | ST_FATAL},
-    [F_DEBUG] = {"fmi3SetDebugLogging", ST_LIVE},
-    [F_ENTER_INIT] = {"fmi3EnterInitializationMode", ST_INST},
-    [F_EXIT] = {"fmi3ExitInitializationMode", ST_INIT},
-    [F_ENTER_EVENT] = {"fmi3EnterEventMode", ST_STEP}, /* only with hasEventMode and eventModeUsed */
-    [F_ENTER_STEP] = {"fmi3EnterStepMode", ST_EVENT},
-    [F_UPDATE_DISCRETE] = {"fmi3UpdateDiscreteStates", ST_EVENT},
-    [F_EVALUATE_DISCRETE] = {"fmi3EvaluateDiscreteStates", ST_EVENT},
-    [F_ENTER_CONF] = {"fmi3EnterConfigurationMode", ST_INST | ST_STEP}, /* only with structural parameters */
-    [F_EXIT_CONF] = {"fmi3ExitConfigurationMode", 0},                   /* configuration mode is never entered */
-    [F_TERMINATE] = {"fmi3Terminate", ST_STEP | ST_EVENT},
-    [F_RESET] = {"fmi3Reset", ST_LIVE},
-    [F_GET] = {"fmi3Get<Type>", GETTABLE},
-    [F_SET] = {"fmi3Set<Type>", SETTABLE},
-    [F_GET_OTHER] = {"fmi3Get<other type>", GETTABLE},
-    [F_SET_OTHER] = {"fmi3Set<other type>", SETTABLE},
-    [F_GET_STATE] = {"fmi3GetFMUState", ST_LIVE},
-    [F_SET_STATE] = {"fmi3SetFMUState", ST_LIVE},
-    [F_FREE_STATE] = {"fmi3FreeFMUState", ST_LIVE},
-    [F_SER_SIZE] = {"fmi3SerializedFMUStateSize", ST_LIVE},
-    [F_SER] = {"fmi3SerializeFMUState", ST_LIVE},
-    [F_DESER] = {"fmi3DeserializeFMUState", ST_LIVE},
-    [F_DIR_DER] = {"fmi3GetDirectionalDerivative", GETTABLE},
-    [F_ADJ_DER] = {"fmi3GetAdjointDerivative", GETTABLE},
-    [F_OUT_DER] = {"fmi3GetOutputDerivatives", ST_STEP | ST_TERM | ST_ERR},
-    [F_DEPENDENCIES] = {"fmi3Get(NumberOf)VariableDependencies", ST_LIVE},
-    [F_CLOCKS] = {"clock, interval and shift functions", ST_LIVE},
-    [F_ME] = {"Model Exchange functions", 0}, /* on a co-simulation instance: never allowed */
-    [F_SE] = {"fmi3ActivateModelPartition", 0},
-    [F_DO_STEP] = {"fmi3DoStep", ST_STEP},
+    ROW(F_INSTANTIATE, "fmi3InstantiateCoSimulation", 0), ROW(F_FREE, "fmi3FreeInstance", ST_LIVE | ST_FATAL),
+    ROW(F_DEBUG, "fmi3SetDebugLogging", ST_LIVE), ROW(F_ENTER_INIT, "fmi3EnterInitializationMode", ST_INST),
+    ROW(F_EXIT, "fmi3ExitInitializationMode", ST_INIT),
+    ROW(F_ENTER_EVENT, "fmi3EnterEventMode", ST_STEP), /* only with hasEventMode and eventModeUsed */
+    ROW(F_ENTER_STEP, "fmi3EnterStepMode", ST_EVENT), ROW(F_UPDATE_DISCRETE, "fmi3UpdateDiscreteStates", ST_EVENT),
+    ROW(F_EVALUATE_DISCRETE, "fmi3EvaluateDiscreteStates", ST_EVENT),
+    ROW(F_ENTER_CONF, "fmi3EnterConfigurationMode", ST_INST | ST_STEP), /* only with structural parameters */
+    ROW(F_EXIT_CONF, "fmi3ExitConfigurationMode", 0),                   /* configuration mode is never entered */
+    ROW(F_TERMINATE, "fmi3Terminate", ST_STEP | ST_EVENT), ROW(F_RESET, "fmi3Reset", ST_LIVE),
+    ROW(F_GET, "fmi3Get<Type>", GETTABLE), ROW(F_SET, "fmi3Set<Type>", SETTABLE),
+    ROW(F_GET_OTHER, "fmi3Get<other type>", GETTABLE), ROW(F_SET_OTHER, "fmi3Set<other type>", SETTABLE),
+    ROW(F_GET_STATE, "fmi3GetFMUState", ST_LIVE), ROW(F_SET_STATE, "fmi3SetFMUState", ST_LIVE),
+    ROW(F_FREE_STATE, "fmi3FreeFMUState", ST_LIVE), ROW(F_SER_SIZE, "fmi3SerializedFMUStateSize", ST_LIVE),
+    ROW(F_SER, "fmi3SerializeFMUState", ST_LIVE), ROW(F_DESER, "fmi3DeserializeFMUState", ST_LIVE),
+    ROW(F_DIR_DER, "fmi3GetDirectionalDerivative", GETTABLE), ROW(F_ADJ_DER, "fmi3GetAdjointDerivative", GETTABLE),
+    ROW(F_OUT_DER, "fmi3GetOutputDerivatives", ST_STEP | ST_TERM | ST_ERR),
+    ROW(F_DEPENDENCIES, "fmi3Get(NumberOf)VariableDependencies", ST_LIVE),
+    ROW(F_CLOCKS, "clock, interval and shift functions", ST_LIVE),
+    ROW(F_ME, "Model Exchange functions", 0), /* on a co-simulation instance: never allowed */
+    ROW(F_SE, "fmi3ActivateModelPartition", 0), ROW(F_DO_STEP, "fmi3DoStep", ST_STEP),
 };
+#undef ROW
 
 const char *fn_name(int f) { return FN[f].name; }
 
@@ -209,7 +201,7 @@ static void state_rules(void) {
     R.setup_cases = 5;
     R.cycle_state = 1;
     R.unpredictable = check_unpredictable;
-    R.event = ST_EVENT, R.st4 = "eventMode", R.st8 = "stepMode", R.discard_any = 1;
+    R.event = ST_EVENT, R.st4 = "eventMode", R.st8 = "stepMode";
     R.sm_ref = " (FMI 3.0 section 2.2.3)", R.instance = "instance", R.bad_calls = 9;
     for (t = 0; t < T_MAIN; t++) R.set_fn[t] = F_SET, R.get_fn[t] = F_GET;
     memcpy(R.set_name, (const char *[]){"fmi3SetFloat64", "fmi3SetInt32", "fmi3SetBoolean", "fmi3SetString"},

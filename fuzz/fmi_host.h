@@ -283,7 +283,6 @@ typedef struct {
     int cycle_state;       /* the leak cycle gets an FMU state and leaves it to the FMU's free instance */
     int event;             /* the oracle state of event mode (0: none), where the step mode's setters apply */
     const char *st4, *st8; /* the names of the engine's own states 4 and 8 */
-    int discard_any;       /* fmi3Discard: any function may return it (FMI 2.0: those of FN.discard_ok) */
     int discard_state;     /* the state a discarded step leaves (0: the state before the call) */
     const char *sm_ref;    /* the section a state machine violation cites */
     const char *instance;  /* "component" (FMI 2.0) or "instance" (FMI 3.0), in messages */
@@ -300,8 +299,8 @@ typedef struct {
 
 extern Rules R;
 
-/* Per function of the engine (Fn): its name, the states where FMI allows it, and (FMI 2.0) whether it may
- * return fmi2Discard. */
+/* Per function of the engine (Fn): its name, the states where FMI allows it, and whether it may return
+ * fmi2Discard / fmi3Discard (FMI 3.0: every function). */
 typedef struct {
     const char *name;
     int mask, discard_ok;

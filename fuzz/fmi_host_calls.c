@@ -46,7 +46,7 @@ int check(Slot *s, int f, int st, int expect_error, const char *what) {
     if (st >= 0 && st <= 4) host_by_status[st]++;
     host_trace("%s -> %s [%s]", what, status_name(st), st_name(s->state));
     if (st < 0 || st > 4) host_die("%s returned the invalid status %d (%s)", what, st, status_name(st));
-    if (st == 2 && !FN[f].discard_ok && !R.discard_any)
+    if (st == 2 && !FN[f].discard_ok)
         host_die("%s returned fmi2Discard, which FMI 2.0 allows only for fmi2DoStep, the setters and "
                  "fmi2GetXXXStatus", what);
     if (!allowed && st != 3)
