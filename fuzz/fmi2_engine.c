@@ -154,15 +154,8 @@ const char *status_name(int st) {
 
 /* The guard's FMI state word -> oracle state (0 if it is not one the guard accepts). */
 static int hgs1_state(unsigned w) {
-    switch (w) {
-    case 1u << 0: return ST_INST;
-    case 1u << 1: return ST_INIT;
-    case 1u << 2: return ST_SC;
-    case 1u << 4: return ST_SF;
-    case 1u << 6: return ST_TERM;
-    case 1u << 7: return ST_ERR;
-    default: return 0;
-    }
+    static const int of_bit[8] = {ST_INST, ST_INIT, ST_SC, 0, ST_SF, 0, ST_TERM, ST_ERR};
+    return host_state_of_word(w, of_bit, 8);
 }
 
 Rules R;

@@ -167,14 +167,8 @@ const char *status_name(int st) {
 
 /* the FMI state word of fmi3_api.c -> oracle state (0: none the FMU can be in) */
 static int env_state(unsigned w) {
-    switch (w) {
-    case 1u << 0: return ST_INST;
-    case 1u << 1: return ST_INIT;
-    case 1u << 2: return ST_STEP;
-    case 1u << 3: return ST_TERM;
-    case 1u << 4: return ST_ERR;
-    default: return 0;
-    }
+    static const int of_bit[5] = {ST_INST, ST_INIT, ST_STEP, ST_TERM, ST_ERR};
+    return host_state_of_word(w, of_bit, 5);
 }
 
 Rules R;

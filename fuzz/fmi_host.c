@@ -297,6 +297,13 @@ int host_sealed(const Envelope *e, const uint8_t *d, size_t n) {
            hers_get_be32(d + n - 8) == hers_fnv1a(e->id) && hers_get_be32(d + n - 4) == hers_crc32(d, n - 4);
 }
 
+int host_state_of_word(unsigned w, const int *of_bit, int nbits) {
+    int i;
+    for (i = 0; i < nbits; i++)
+        if (w == 1u << i) return of_bit[i];
+    return 0;
+}
+
 static uint8_t *alloc_bytes(size_t n) {
     uint8_t *d = (uint8_t *)malloc(n ? n : 1);
     if (d == NULL) host_fail_setup("out of memory");

@@ -161,6 +161,9 @@ typedef struct {
     int (*state_of)(unsigned word); /* the oracle state of an FMI state word (0: none the FMU can be in) */
 } Envelope;
 
+/* An envelope's FMI state word -> oracle state: of_bit[i] if w is bit i (i < nbits), else 0 */
+int host_state_of_word(unsigned w, const int *of_bit, int nbits);
+
 /* Recomputes the trailer of d (n >= 8 bytes) for id. */
 void host_seal(uint8_t *d, size_t n, const char *id);
 
