@@ -111,19 +111,7 @@ void engine_shutdown(void) {
     }
 }
 
-/* ================================================================ the FMU's functions, for the host */
-void api_free_instance(void *c) { A.FreeInstance(c); }
-int api_set_debug(void *c, int on, size_t n, const char *const *cats) {
-    return A.SetDebugLogging(c, on ? fmi2True : fmi2False, n, cats);
-}
-int api_get_state(void *c, void **st) { return A.GetFMUstate(c, st); }
-int api_set_state(void *c, void *st) { return A.SetFMUstate(c, st); }
-int api_free_state(void *c, void **st) { return A.FreeFMUstate(c, st); }
-int api_ser_size(void *c, void *st, size_t *size) { return A.SerializedFMUstateSize(c, st, size); }
-int api_serialize(void *c, void *st, uint8_t *buf, size_t n) { return A.SerializeFMUstate(c, st, (fmi2Byte *)buf, n); }
-int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {
-    return A.DeSerializeFMUstate(c, (const fmi2Byte *)buf, n, st);
-}
+HOST_API(FMUstate, DeSerializeFMUstate)
 
 /* ================================================================ the oracle */
 /* name, mask (FMI2_FUNCTIONS), may it return fmi2Discard (FMI 2.0 section 2.1.3) */
@@ -286,15 +274,9 @@ int api_setup(void *c, int tol_def, double tol, double start, int stop_def, doub
     return A.SetupExperiment(c, tol_def ? fmi2True : fmi2False, tol, start, stop_def ? fmi2True : fmi2False, stop);
 }
 
-int api_simple(void *c, int f) {
-    switch (f) {
-    case F_ENTER: return A.EnterInitializationMode(c);
-    case F_EXIT: return A.ExitInitializationMode(c);
-    case F_TERMINATE: return A.Terminate(c);
-    case F_RESET: return A.Reset(c);
-    case F_CANCEL: return A.CancelStep(c);
-    default: host_die("h_simple: %d", f);
-    }
+int api_simple(void *c, int f) { /* h_simple calls no other */
+    return f == F_ENTER ? A.EnterInitializationMode(c) : f == F_EXIT ? A.ExitInitializationMode(c)
+         : f == F_TERMINATE ? A.Terminate(c) : f == F_RESET ? A.Reset(c) : A.CancelStep(c);
 }
 
 void api_after(int k, int f) {

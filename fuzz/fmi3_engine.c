@@ -94,19 +94,7 @@ void engine_warm_up(void) { engine_run((const uint8_t *)"\x18\x00\x00", 3, 8); }
 
 void engine_shutdown(void) {}
 
-/* ================================================================ the FMU's functions, for the host */
-void api_free_instance(void *c) { A.FreeInstance(c); }
-int api_set_debug(void *c, int on, size_t n, const char *const *cats) {
-    return A.SetDebugLogging(c, on ? true : false, n, cats);
-}
-int api_get_state(void *c, void **st) { return A.GetFMUState(c, st); }
-int api_set_state(void *c, void *st) { return A.SetFMUState(c, st); }
-int api_free_state(void *c, void **st) { return A.FreeFMUState(c, st); }
-int api_ser_size(void *c, void *st, size_t *size) { return A.SerializedFMUStateSize(c, st, size); }
-int api_serialize(void *c, void *st, uint8_t *buf, size_t n) { return A.SerializeFMUState(c, st, buf, n); }
-int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {
-    return A.DeserializeFMUState(c, buf, n, st);
-}
+HOST_API(FMUState, DeserializeFMUState)
 
 /* ================================================================ host callbacks */
 static void host_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
@@ -263,18 +251,11 @@ int api_setup(void *c, int tol_def, double tol, double start, int stop_def, doub
     return A.EnterInitializationMode(c, tol_def ? true : false, tol, start, stop_def ? true : false, stop);
 }
 
-int api_simple(void *c, int f) {
-    switch (f) {
-    case F_EXIT: return A.ExitInitializationMode(c);
-    case F_ENTER_EVENT: return A.EnterEventMode(c);
-    case F_ENTER_STEP: return A.EnterStepMode(c);
-    case F_EVALUATE_DISCRETE: return A.EvaluateDiscreteStates(c);
-    case F_ENTER_CONF: return A.EnterConfigurationMode(c);
-    case F_EXIT_CONF: return A.ExitConfigurationMode(c);
-    case F_TERMINATE: return A.Terminate(c);
-    case F_RESET: return A.Reset(c);
-    default: host_die("h_simple: %d", f);
-    }
+int api_simple(void *c, int f) { /* h_simple calls no other */
+    return f == F_EXIT ? A.ExitInitializationMode(c) : f == F_ENTER_EVENT ? A.EnterEventMode(c)
+         : f == F_ENTER_STEP ? A.EnterStepMode(c) : f == F_EVALUATE_DISCRETE ? A.EvaluateDiscreteStates(c)
+         : f == F_ENTER_CONF ? A.EnterConfigurationMode(c) : f == F_EXIT_CONF ? A.ExitConfigurationMode(c)
+         : f == F_TERMINATE ? A.Terminate(c) : A.Reset(c);
 }
 
 void api_after(int k, int f) {

@@ -350,6 +350,21 @@ int h_ser_size(int k, int j, int mode, size_t *out); /* 0 state j, 1 size NULL, 
 #define NULL_BUF 300000
 int h_serialize(int k, int j, int b, int delta);
 int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *raw, size_t nraw);
+/* The api_* functions of one instance and its FMU states, from the engine's API table A (S: "FMUstate" in
+ * FMI 2.0, "FMUState" in FMI 3.0; DESER: the deserializer's name); the Booleans and bytes convert alike. */
+#define HOST_API(S, DESER)                                                                                      \
+    void api_free_instance(void *c) { A.FreeInstance(c); }                                                     \
+    int api_set_debug(void *c, int on, size_t n, const char *const *cats) {                                    \
+        return A.SetDebugLogging(c, on != 0, n, cats);                                                         \
+    }                                                                                                          \
+    int api_get_state(void *c, void **st) { return A.Get##S(c, st); }                                          \
+    int api_set_state(void *c, void *st) { return A.Set##S(c, st); }                                           \
+    int api_free_state(void *c, void **st) { return A.Free##S(c, st); }                                        \
+    int api_ser_size(void *c, void *st, size_t *size) { return A.Serialized##S##Size(c, st, size); }           \
+    int api_serialize(void *c, void *st, uint8_t *buf, size_t n) { return A.Serialize##S(c, st, (void *)buf, n); } \
+    int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {                                    \
+        return A.DESER(c, (const void *)buf, n, st);                                                           \
+    }
 /* set / get n values of a main type (values: an array of the version's C type; nv: nValues, FMI 3.0) */
 int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *values, size_t nv);
 int api_get(void *c, int type, const uint32_t *vrs, size_t n, void *values, size_t nv);
