@@ -435,6 +435,7 @@ const int engine_ops[] = {
 const int engine_nops = sizeof engine_ops / sizeof engine_ops[0];
 
 int engine_op(Reader *r, unsigned op, int k) {
+    double value;
     Slot *s = &g_slot[k];
     unsigned a, b, c;
     size_t n, i;
@@ -460,16 +461,10 @@ int engine_op(Reader *r, unsigned op, int k) {
         a = host_u8(r);
         h_status(k, (int)(a % 5), (int)((a >> 3) % 5), (a & 0xE0) == 0xE0);
         return 1;
-    case OP_DERIV: {
-        double value;
-        a = host_u8(r);
-        b = host_u8(r);
-        n = (a >> 2) % 4;
-        for (i = 0; i < n; i++) vrs[i] = pick_vr(r, T_REAL);
-        value = host_read_real(r, NULL);
+    case OP_DERIV:
+        n = host_read_deriv(r, 4, &a, &b, vrs, &value);
         h_derivatives(k, (int)(a % 3), n, vrs, (fmi2Integer)(b % 4) - 1, value, (a & 0xC0) == 0xC0);
         return 1;
-    }
     case OP_CANCEL: h_simple(k, F_CANCEL); return 1;
     case OP_FAULT: {
         uint8_t bytes[8];

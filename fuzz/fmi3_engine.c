@@ -527,6 +527,7 @@ const int engine_ops[] = {
 const int engine_nops = sizeof engine_ops / sizeof engine_ops[0];
 
 int engine_op(Reader *r, unsigned op, int k) {
+    double value;
     Slot *s = &g_slot[k];
     unsigned a, b, c, d;
     size_t n, i;
@@ -558,17 +559,11 @@ int engine_op(Reader *r, unsigned op, int k) {
         h_other(k, type, (int)((a >> 4) & 1), n, vrs, (b & 0xC0) == 0xC0);
         return 1;
     }
-    case OP_DERIV: {
-        double value;
-        a = host_u8(r);
-        b = host_u8(r);
-        n = (a >> 2) % 5;
-        for (i = 0; i < n; i++) vrs[i] = pick_vr(r, T_REAL);
-        value = host_read_real(r, NULL);
+    case OP_DERIV:
+        n = host_read_deriv(r, 5, &a, &b, vrs, &value);
         h_derivatives(k, (int)(a % 3), n, vrs, (int32_t)(b % 4) - 1, value, (a & 0xC0) == 0xC0,
                       (b & 0xF0) == 0xF0 ? 1 : 0);
         return 1;
-    }
     case OP_MODE: /* event mode, step mode, discrete states, configuration mode */
         a = host_u8(r);
         switch (a % 6) {

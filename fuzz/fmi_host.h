@@ -375,6 +375,8 @@ int h_get(int k, int type, size_t n, const uint32_t *vrs, int null_vr, int null_
 void host_put_bool(void *values, size_t i, int b); /* values[i] of the version's Boolean type = b */
 void host_op_set(Reader *r, int one, int k);         /* the ops OP_SET (one 0) / OP_SET2 (one 1) */
 void host_op_get(Reader *r, int k);                  /* the op OP_GET */
+/* OP_DERIV's arguments: bytes a, b, (a >> 2) % nmod value references of Reals (returns how many), a Real */
+size_t host_read_deriv(Reader *r, size_t nmod, unsigned *a, unsigned *b, uint32_t *vrs, double *value);
 int api_setup(void *c, int tol_def, double tol, double start, int stop_def, double stop);
 int api_simple(void *c, int f);  /* the call f of one instance argument (h_simple) */
 void api_after(int k, int f);    /* the oracle's transition after api_simple(f) succeeded (not terminate, reset) */

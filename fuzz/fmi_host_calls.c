@@ -720,6 +720,16 @@ void host_op_get(Reader *r, int k) {
     h_get(k, (int)(a & 3), n, vrs, (a & 0xC0) == 0xC0 && (a & 0x20), (a & 0xC0) == 0xC0 && !(a & 0x20), delta);
 }
 
+size_t host_read_deriv(Reader *r, size_t nmod, unsigned *a, unsigned *b, uint32_t *vrs, double *value) {
+    size_t n, i;
+    *a = host_u8(r);
+    *b = host_u8(r);
+    n = (*a >> 2) % nmod;
+    for (i = 0; i < n; i++) vrs[i] = pick_vr(r, T_REAL);
+    *value = host_read_real(r, NULL);
+    return n;
+}
+
 static void run_state_op(Reader *r, unsigned op, int k) {
     unsigned a = host_u8(r), b;
     switch (op) {
