@@ -148,37 +148,25 @@ static int hgs1_state(unsigned w) {
 
 Rules R;
 
-/* The guard's serialized states (HGS1: magic and FMI state word before the payload) are taken only at
- * their exact size; a stub fault may change the size the inner library gives, so it is asked twice. */
 /* fmi2Boolean is an int: besides fmi2False and fmi2True, a host may pass any other */
 static int bool_value(unsigned sel) {
     static const fmi2Boolean b[] = {fmi2False, fmi2True, fmi2True, fmi2False, 2, -1, 255};
     return b[sel % 7];
 }
 
+/* The guard's serialized states (HGS1: magic and FMI state word before the payload) are taken only at
+ * their exact size; a stub fault may change the size the inner library gives, so it is asked twice. */
 static void state_rules(void) {
-    int t;
-    Envelope e = {0, 8, NULL, "{another FMU's GUID}", hgs1_state};
-    e.magic = M.state_magic == HGS1_MAGIC ? HGS1_MAGIC : 0u;
-    e.id = M.id;
-    memset(&R, 0, sizeof R);
-    R.step = ST_SC;
-    R.env = e;
-    R.env_words = "the HGS1 header and trailer";
-    R.size_twice = e.magic != 0;
-    R.mutations = 13;
-    R.battery_calls = 30;
-    R.bool_values = 7;
-    R.setup_cases = 4;
-    R.st4 = "stepComplete", R.st8 = "stepFailed", R.discard_state = ST_SF, R.sm_ref = "";
-    R.instance = "component", R.bad_calls = 8;
+    int t, hgs1 = M.state_magic == HGS1_MAGIC;
+    R = (Rules){.step = ST_SC, .env = {hgs1 ? HGS1_MAGIC : 0u, 8, M.id, "{another FMU's GUID}", hgs1_state},
+                .env_words = "the HGS1 header and trailer", .size_twice = hgs1, .mutations = 13, .battery_calls = 30,
+                .bool_values = 7, .setup_cases = 4, .st4 = "stepComplete", .st8 = "stepFailed", .discard_state = ST_SF,
+                .sm_ref = "", .instance = "component", .bad_calls = 8, .setup_fn = F_SETUP,
+                .bool_size = sizeof(fmi2Boolean), .bool_of = bool_value};
     for (t = 0; t < T_MAIN; t++) {
         R.set_fn[t] = F_SET_R + t, R.get_fn[t] = F_GET_R + t;
         R.set_name[t] = FN[F_SET_R + t].name, R.get_name[t] = FN[F_GET_R + t].name;
     }
-    R.bool_size = sizeof(fmi2Boolean);
-    R.bool_of = bool_value;
-    R.setup_fn = F_SETUP;
 }
 
 /* ================================================================ the calls */
@@ -438,7 +426,7 @@ int engine_op(Reader *r, unsigned op, int k) {
     double value;
     Slot *s = &g_slot[k];
     unsigned a, b, c;
-    size_t n, i;
+    size_t n;
     fmi2ValueReference vrs[MAXN];
     switch (op) {
     case OP_INSTANTIATE: { /* mostly valid arguments: the interesting part is what comes after */

@@ -168,30 +168,18 @@ static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, 
 static int bool_bit(unsigned byte);
 
 static void state_rules(void) {
-    int t;
-    Envelope e = {0, ENV_HEADER, NULL, "{another FMU's token}", env_state};
-    e.magic = M.state_magic == HGS3_MAGIC ? HGS3_MAGIC : 0u;
-    e.id = M.id;
-    memset(&R, 0, sizeof R);
-    R.step = ST_STEP;
-    R.env = e;
-    R.env_words = "the envelope's header and trailer";
-    R.small_refused = R.sealed_written = R.null_buf = R.bad_word_any = R.taint_forged = R.vr_time = 1;
-    R.mutations = 14;
-    R.battery_calls = 40;
-    R.bool_values = 2;
-    R.setup_cases = 5;
-    R.cycle_state = 1;
-    R.unpredictable = check_unpredictable;
-    R.event = ST_EVENT, R.st4 = "eventMode", R.st8 = "stepMode";
-    R.sm_ref = " (FMI 3.0 section 2.2.3)", R.instance = "instance", R.bad_calls = 9;
-    for (t = 0; t < T_MAIN; t++) R.set_fn[t] = F_SET, R.get_fn[t] = F_GET;
-    memcpy(R.set_name, (const char *[]){"fmi3SetFloat64", "fmi3SetInt32", "fmi3SetBoolean", "fmi3SetString"},
-           sizeof R.set_name);
-    memcpy(R.get_name, (const char *[]){"fmi3GetFloat64", "fmi3GetInt32", "fmi3GetBoolean", "fmi3GetString"},
-           sizeof R.get_name);
-    R.setup_fn = F_ENTER_INIT, R.setup_state = ST_INIT;
-    R.n_values = 1, R.bool_size = sizeof(fmi3Boolean), R.bool_of = bool_bit, R.check_read = check_read;
+    R = (Rules){.step = ST_STEP, .env_words = "the envelope's header and trailer", .small_refused = 1,
+                .env = {M.state_magic == HGS3_MAGIC ? HGS3_MAGIC : 0u, ENV_HEADER, M.id, "{another FMU's token}",
+                        env_state},
+                .sealed_written = 1, .null_buf = 1, .bad_word_any = 1, .taint_forged = 1, .vr_time = 1, .mutations = 14,
+                .battery_calls = 40, .bool_values = 2, .setup_cases = 5, .cycle_state = 1,
+                .unpredictable = check_unpredictable, .event = ST_EVENT, .st4 = "eventMode", .st8 = "stepMode",
+                .sm_ref = " (FMI 3.0 section 2.2.3)", .instance = "instance", .bad_calls = 9,
+                .set_fn = {F_SET, F_SET, F_SET, F_SET}, .get_fn = {F_GET, F_GET, F_GET, F_GET},
+                .set_name = {"fmi3SetFloat64", "fmi3SetInt32", "fmi3SetBoolean", "fmi3SetString"},
+                .get_name = {"fmi3GetFloat64", "fmi3GetInt32", "fmi3GetBoolean", "fmi3GetString"},
+                .setup_fn = F_ENTER_INIT, .setup_state = ST_INIT, .n_values = 1, .bool_size = sizeof(fmi3Boolean),
+                .bool_of = bool_bit, .check_read = check_read};
     /* the modes and capabilities this FMU has */
     if (!M.has_event_mode) FN[F_ENTER_EVENT].mask = FN[F_ENTER_STEP].mask = FN[F_UPDATE_DISCRETE].mask =
         FN[F_EVALUATE_DISCRETE].mask = 0;
