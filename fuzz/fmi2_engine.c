@@ -429,17 +429,11 @@ int engine_op(Reader *r, unsigned op, int k) {
     size_t n;
     fmi2ValueReference vrs[MAXN];
     switch (op) {
-    case OP_INSTANTIATE: { /* mostly valid arguments: the interesting part is what comes after */
-        int name_mode, guid_mode, res_mode, cb_mode;
-        a = host_u8(r);
-        b = host_u8(r);
-        c = host_u8(r);
-        name_mode = (a & 0x0F) < 12 ? 0 : (int)(a & 0x0F) - 11;
-        guid_mode = (a >> 4) < 13 ? 0 : (int)(a >> 4) - 12;
-        res_mode = (b & 0x0F) < 13 ? 0 : (int)(b & 0x0F) - 12;
-        cb_mode = (b >> 4) < 12 ? 0 : (int)(b >> 4) - 12;
+    case OP_INSTANTIATE: {
+        int name_mode, guid_mode, res_mode;
+        host_read_instantiate(r, &name_mode, &guid_mode, &res_mode, &b, &c);
         h_instantiate(k, name_mode, (c & 0xFC) == 0xFC ? fmi2ModelExchange : fmi2CoSimulation, guid_mode,
-                      res_mode, cb_mode, (int)(c & 1), (int)((c >> 1) & 1));
+                      res_mode, b < 12 ? 0 : (int)b - 12, (int)(c & 1), (int)((c >> 1) & 1));
         return 1;
     }
     case OP_ENTER: h_simple(k, F_ENTER); return 1;

@@ -522,16 +522,10 @@ int engine_op(Reader *r, unsigned op, int k) {
     fmi3ValueReference vrs[MAXN];
     switch (op) {
     case OP_INSTANTIATE: {
-        int name_mode, token_mode, res_mode, cb_mode;
-        a = host_u8(r);
-        b = host_u8(r);
-        c = host_u8(r);
+        int name_mode, token_mode, res_mode;
+        host_read_instantiate(r, &name_mode, &token_mode, &res_mode, &b, &c);
         d = host_u8(r);
-        name_mode = (a & 0x0F) < 12 ? 0 : (int)(a & 0x0F) - 11;
-        token_mode = (a >> 4) < 13 ? 0 : (int)(a >> 4) - 12;
-        res_mode = (b & 0x0F) < 13 ? 0 : (int)(b & 0x0F) - 12;
-        cb_mode = (b >> 4) == 15;
-        h_instantiate(k, name_mode, (c & 0xF0) == 0xF0 ? 1 + (int)((c >> 3) & 1) : 0, token_mode, res_mode, cb_mode,
+        h_instantiate(k, name_mode, (c & 0xF0) == 0xF0 ? 1 + (int)((c >> 3) & 1) : 0, token_mode, res_mode, b == 15,
                       (int)((c >> 2) & 1), (int)(d & 1), (d & 0xF0) == 0xF0 ? 2 : 0, (int)(c & 1), (int)((c >> 1) & 1));
         return 1;
     }

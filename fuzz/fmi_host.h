@@ -375,6 +375,9 @@ int h_get(int k, int type, size_t n, const uint32_t *vrs, int null_vr, int null_
 void host_put_bool(void *values, size_t i, int b); /* values[i] of the version's Boolean type = b */
 void host_op_set(Reader *r, int one, int k);         /* the ops OP_SET (one 0) / OP_SET2 (one 1) */
 void host_op_get(Reader *r, int k);                  /* the op OP_GET */
+/* OP_INSTANTIATE's first three bytes (mostly valid arguments: what comes after is the interesting part):
+ * the modes of name, GUID / token and resources, the callbacks' nibble *cb and the third byte *c */
+void host_read_instantiate(Reader *r, int *name_mode, int *id_mode, int *res_mode, unsigned *cb, unsigned *c);
 /* OP_DERIV's arguments: bytes a, b, (a >> 2) % nmod value references of Reals (returns how many), a Real */
 size_t host_read_deriv(Reader *r, size_t nmod, unsigned *a, unsigned *b, uint32_t *vrs, double *value);
 int api_setup(void *c, int tol_def, double tol, double start, int stop_def, double stop);

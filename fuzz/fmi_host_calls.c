@@ -720,6 +720,15 @@ void host_op_get(Reader *r, int k) {
     h_get(k, (int)(a & 3), n, vrs, (a & 0xC0) == 0xC0 && (a & 0x20), (a & 0xC0) == 0xC0 && !(a & 0x20), delta);
 }
 
+void host_read_instantiate(Reader *r, int *name_mode, int *id_mode, int *res_mode, unsigned *cb, unsigned *c) {
+    unsigned a = host_u8(r), b = host_u8(r);
+    *c = host_u8(r);
+    *name_mode = (a & 0x0F) < 12 ? 0 : (int)(a & 0x0F) - 11;
+    *id_mode = (a >> 4) < 13 ? 0 : (int)(a >> 4) - 12;
+    *res_mode = (b & 0x0F) < 13 ? 0 : (int)(b & 0x0F) - 12;
+    *cb = b >> 4;
+}
+
 size_t host_read_deriv(Reader *r, size_t nmod, unsigned *a, unsigned *b, uint32_t *vrs, double *value) {
     size_t n, i;
     *a = host_u8(r);
