@@ -422,18 +422,27 @@ static void unlink_state(StubState *q) {
         }
 }
 
-static int copy_into_state(StubInst *p, StubState *q) {
+/* The time and values of an instance or a state into another's (the macro names the fields): each string
+ * copied with cb, the old one freed with fr; 0 if a copy failed (that string stays as it was). */
+static int copy_values(double *t, double *r, fmi2Integer *i, fmi2Boolean *b, char **s, double t0, const double *r0,
+                       const fmi2Integer *i0, const fmi2Boolean *b0, char *const *s0, const fmi2CallbackFunctions *cb,
+                       fmi2CallbackFreeMemory fr) {
     size_t k;
-    q->time = p->time;
-    memcpy(q->r, p->r, guard_nvars[T_REAL] * sizeof *q->r);
-    memcpy(q->i, p->i, guard_nvars[T_INTEGER] * sizeof *q->i);
-    memcpy(q->b, p->b, guard_nvars[T_BOOLEAN] * sizeof *q->b);
+    *t = t0;
+    memcpy(r, r0, guard_nvars[T_REAL] * sizeof *r);
+    memcpy(i, i0, guard_nvars[T_INTEGER] * sizeof *i);
+    memcpy(b, b0, guard_nvars[T_BOOLEAN] * sizeof *b);
     for (k = 0; k < guard_nvars[T_STRING]; k++) {
-        q->free_memory(q->s[k]);
-        if ((q->s[k] = copy_string(&p->cb, p->s[k])) == NULL) return 0;
+        char *d = copy_string(cb, s0[k]);
+        if (d == NULL) return 0;
+        fr(s[k]);
+        s[k] = d;
     }
     return 1;
 }
+#define COPY_VALUES(dst, src, cb, fr)                                                                      \
+    copy_values(&(dst)->time, (dst)->r, (dst)->i, (dst)->b, (dst)->s, (src)->time, (src)->r, (src)->i, (src)->b, \
+                (src)->s, cb, fr)
 
 /* Creates a state, or not, as the armed fault says; *out is set unless E_NULL_RESULT. */
 static fmi2Status state_result(StubInst *p, int effect, StubState *q, fmi2FMUstate *out) {
@@ -458,24 +467,14 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {
     if (s == NULL) broken("fmi2GetFMUstate", "forwarded a NULL FMUstate pointer");
     if (*s != NULL) broken("fmi2GetFMUstate", "asked to overwrite a state (the guard always asks for a new one)");
     q = new_state(p);
-    if (q == NULL || !copy_into_state(p, q)) return fmi2Error;
+    if (q == NULL || !COPY_VALUES(q, p, &p->cb, q->free_memory)) return fmi2Error;
     return state_result(p, effect, q, s);
 }
 
 FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {
     StubInst *p = inst_of(c, "fmi2SetFMUstate");
     StubState *q = state_of(s, "fmi2SetFMUstate");
-    size_t k;
-    p->time = q->time;
-    memcpy(p->r, q->r, guard_nvars[T_REAL] * sizeof *q->r);
-    memcpy(p->i, q->i, guard_nvars[T_INTEGER] * sizeof *q->i);
-    memcpy(p->b, q->b, guard_nvars[T_BOOLEAN] * sizeof *q->b);
-    for (k = 0; k < guard_nvars[T_STRING]; k++) {
-        char *d = copy_string(&p->cb, q->s[k]);
-        if (d == NULL) return fmi2Error;
-        p->cb.freeMemory(p->s[k]);
-        p->s[k] = d;
-    }
+    if (!COPY_VALUES(p, q, &p->cb, p->cb.freeMemory)) return fmi2Error;
     return with_fault(p, take_fault(K_SET_STATE), fmi2OK);
 }
 
