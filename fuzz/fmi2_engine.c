@@ -88,14 +88,6 @@ void engine_load(const char *target_dir) {
     state_rules();
 }
 
-const char *engine_identifier(void) { return M.identifier; }
-
-void engine_run(const uint8_t *data, size_t size, int max_ops) { host_run(data, size, max_ops); }
-
-/* load everything the first instance loads (the guard's inner library, Python) before fuzzing, so that
- * coverage counters and one-time allocations are not attributed to the first input (OP_BRING_UP) */
-void engine_warm_up(void) { engine_run((const uint8_t *)"\x19\x00\x00", 3, 8); }
-
 /* pythonfmu 0.7 keeps the interpreter in a global shared_ptr whose destructor runs among the exit
  * handlers, after which its ELF destructor (finalizePythonInterpreter) uses the destroyed pointer.
  * Calling finalizePythonInterpreter first, while everything is alive, is what cosim.master does too. */
@@ -298,8 +290,7 @@ int h_do_step(int k, double t, double h, int no_prior, int null_mode) {
     char what[128];
     (void)null_mode; /* FMI 2.0's fmi2DoStep has no out-arguments */
     if (!s->live) return 0;
-    expect_error = !isfinite(t) || !isfinite(h) || !(h > 0.0);
-    if (!expect_error && s->stop_defined && t + h > s->stop + 1e-6 * fmax(1.0, fabs(s->stop))) expect_error = 1;
+    expect_error = host_step_expect(s, t, h);
     snprintf(what, sizeof what, "fmi2DoStep(slot %d, %.17g, %.17g, %d)", k, t, h, no_prior);
     begin(s);
     ok = check(s, F_DO_STEP, A.DoStep(s->c, t, h, no_prior ? fmi2True : fmi2False), expect_error, what);

@@ -86,12 +86,6 @@ void engine_load(const char *target_dir) {
     state_rules();
 }
 
-const char *engine_identifier(void) { return M.identifier; }
-
-/* one instance before fuzzing (OP_BRING_UP), so that one-time allocations are not attributed to the
- * first input */
-void engine_warm_up(void) { engine_run((const uint8_t *)"\x18\x00\x00", 3, 8); }
-
 void engine_shutdown(void) {}
 
 HOST_API(FMUState, DeserializeFMUState)
@@ -367,8 +361,7 @@ int h_do_step(int k, double t, double h, int no_prior, int null_mode) {
     fmi3Status r;
     char what[140];
     if (!s->live) return 0;
-    expect_error = !isfinite(t) || !isfinite(h) || !(h > 0.0) || null_mode != 0;
-    if (!expect_error && s->stop_defined && t + h > s->stop + 1e-6 * fmax(1.0, fabs(s->stop))) expect_error = 1;
+    expect_error = null_mode != 0 || host_step_expect(s, t, h);
     snprintf(what, sizeof what, "fmi3DoStep(slot %d, %.17g, %.17g, %d%s)", k, t, h, no_prior,
              null_mode ? ", an out-argument NULL" : "");
     begin(s);
@@ -566,6 +559,4 @@ int engine_op(Reader *r, unsigned op, int k) {
     default: return 0;
     }
 }
-
-void engine_run(const uint8_t *data, size_t size, int max_ops) { host_run(data, size, max_ops); }
 

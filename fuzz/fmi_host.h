@@ -325,6 +325,7 @@ int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st);
 int h_simple(int k, int f);
 int h_setup(int k, int tol_def, double tol, double start, int stop_def, double stop);
 int h_do_step(int k, double t, double h, int no_prior, int null_mode);
+int host_step_expect(const Slot *s, double t, double h); /* a step from t by h must be refused (bad, past stop) */
 void h_bad(int which, int fn);
 void h_version(void);
 int h_instantiate_default(int k, int logging); /* a co-simulation instance, valid arguments */

@@ -218,6 +218,11 @@ int h_simple(int k, int f) {
     return 1;
 }
 
+int host_step_expect(const Slot *s, double t, double h) {
+    return !isfinite(t) || !isfinite(h) || !(h > 0.0) ||
+           (s->stop_defined && t + h > s->stop + 1e-6 * fmax(1.0, fabs(s->stop)));
+}
+
 /* ================================================================ values set and read */
 void host_as_known(int type, size_t n, const void *values, size_t bool_size, Known *out) {
     size_t i;
@@ -817,6 +822,17 @@ static void run_op(Reader *r) {
     case OP_VERSION: h_version(); break;
     default: engine_op(r, op, k); break;
     }
+}
+
+const char *engine_identifier(void) { return M.identifier; }
+
+void engine_run(const uint8_t *data, size_t size, int max_ops) { host_run(data, size, max_ops); }
+
+/* load everything the first instance loads (the guard's inner library, Python) before fuzzing, so that
+ * coverage counters and one-time allocations are not attributed to the first input (OP_BRING_UP, the last op) */
+void engine_warm_up(void) {
+    const uint8_t in[3] = {(uint8_t)(engine_nops - 1), 0, 0};
+    host_run(in, 3, 8);
 }
 
 void host_run(const uint8_t *data, size_t size, int max_ops) {
