@@ -20,8 +20,9 @@ Tools, in OUT_DIR/bin: ``fmi2_harness`` (the battery, --replay, --cycles) and ``
 ``fmi3_harness`` and ``fmi3_fuzz`` are the same for FMI 3.0 targets (``CTarget(fmi_version=3)``, the
 native FMI 3.0 FMUs ``*Native3``; fuzz/fmi3_engine.c).  Both pairs are built from the same mains
 (fuzz/fmi_harness_main.c, fuzz/fmi_fuzz_main.c) and version-independent host code (fuzz/fmi_host.c: the
-fuzz input's byte reader, the hostile values, the call history and violation report) over the engine of
-their version, which keeps its API table, state machine and oracle.
+fuzz input's byte reader, the hostile values, the call history and violation report; fmi_host_calls.c: the
+oracle's verdict, the calls on instances and states, the decoder; fmi_battery.c) over the engine of their
+version (fuzz/fmi<v>_engine.c and fmi<v>_battery.c: its API table, rules and the calls only it has).
 ``coverage=True`` builds the same with ``-fprofile-instr-generate -fcoverage-mapping`` instead of the
 fuzzer instrumentation (for llvm-cov reports of a corpus, fuzz/long_run.py).
 """
@@ -116,7 +117,7 @@ def build_tools(out: Path, coverage: bool = False, fmi_version: int = 2) -> dict
     common = [cc, "-std=c99", "-Wall", "-Wextra", "-Wno-unused-parameter", f"-I{inc}", f"-I{HERE}",
               f"-I{HASH_DIR}"]
     # the engine of the FMI version (its API table and oracle) over the host both versions share
-    engine = [str(HERE / f"{v}_engine.c"), str(HERE / f"{v}_battery.c"), *(str(HERE / f) for f in HOST_SOURCES)]
+    engine = [str(HERE / f"{v}_{part}.c") for part in ("engine", "battery")] + [str(HERE / f) for f in HOST_SOURCES]
     tools = {"harness": out / f"{v}_harness"}
     # libstdc++ loaded at start-up: ASan's __cxa_throw interceptor must find it before pythonfmu's C++
     # library (dlopen'ed later) throws

@@ -5,8 +5,9 @@
  * envelope of serialized states and their mutations, the hostile value lists, the byte reader of the fuzz
  * input and the heap and RSS probes.
  *
- * Everything here is independent of the FMI version; each engine keeps its API table, state machine and
- * oracle.  The byte reader and the value lists define the encoding of the committed corpora
+ * Everything here is independent of the FMI version: the oracle's verdict, the calls on instances, FMU
+ * states and serialized states, the decoder and the battery's frame; each engine gives its API table (api_*),
+ * the calls only its version has and the rules where the versions differ (R).  The byte reader and the value lists define the encoding of the committed corpora
  * (fuzz/corpus/, mirrored by fuzz/seeds.py): changing them changes what every corpus input means.
  */
 #ifndef FMI_HOST_H
