@@ -1,99 +1,47 @@
 /*
- * fmi2_engine.h - a hostile FMI 2.0 co-simulation host with an oracle, shared by the sanitizer harness
- * (fmi2_harness.c) and the libFuzzer target (fmi2_fuzz.c).
- *
- * A "target" is a directory laid out like an unzipped FMU, plus target.tbl (fuzz/model_table.py):
- *     target.tbl, modelDescription.xml, resources/, binaries/linux64/<modelIdentifier>.so
- * The engine dlopens the binary, resolves every fmi2 function and drives it.  It knows the FMU only
- * through target.tbl, so any FMI 2.0 co-simulation FMU built with the sanitizers is a target.
- *
- * Every call is checked against FMI 2.0 (section 4.2.4 state machine, section 2.1.3 statuses) and the
- * project's contract (docs/robustness.md): a legal status; fmi2Error for a call the state machine does not
- * allow, for NaN/inf Reals, unknown value references, variables that may not be set, NULL arrays and bad
- * step sizes; a logged message with every fmi2Discard/fmi2Error/fmi2Fatal and no error message with
- * fmi2OK; values that read back bit for bit what was last set (also after fmi2SetFMUstate).  A violation
- * prints what happened and aborts, which the sanitizers and libFuzzer report like a crash.
+ * fmi2_engine.h - what fmi2_engine.c (the FMI 2.0 API table, oracle and calls) gives fmi2_battery.c (its
+ * cases of the battery): the oracle's states and functions, and the calls only FMI 2.0 has.
  */
 #ifndef FMI2_ENGINE_H
 #define FMI2_ENGINE_H
 
-#include <stddef.h>
-#include <stdint.h>
-
 #include "fmi_host.h"
 #include "fmi2Functions.h"
 
-/* ---------------------------------------------------------------- the FMU as target.tbl describes it */
-enum { VT_REAL = 0, VT_INTEGER, VT_BOOLEAN, VT_STRING, VT_N };
-enum { CA_PARAMETER = 0, CA_CALCULATED, CA_INPUT, CA_OUTPUT, CA_LOCAL, CA_INDEPENDENT };
-/* variability (VA_*) and initial (IN_*): fmi_host.h */
+enum { ST_SC = 4, ST_SF = 8 }; /* stepComplete, stepFailed (the others: fmi_host.h) */
+#define ST_LIVE (ST_INST | ST_INIT | ST_SC | ST_SF | ST_TERM | ST_ERR)
 
-typedef struct {
-    char dir[2048], so_path[2400], resource_uri[2600];
-    char identifier[256], guid[256];
-    int can_get_set, can_serialize, provides_dd, can_interpolate, max_out_der;
-    int ncat;
-    char cats[16][64];
-    int nvars;
-    EVar *vars;
-    int by_type[VT_N][MAX_VARS_PER_TYPE]; /* indices into vars, per type */
-    int n_by_type[VT_N];
-    /* options (fuzz/build.py) */
-    char libpython[2048]; /* dlopen'ed RTLD_GLOBAL before the FMU (pythonfmu needs it) */
-    int state_hgs1;       /* serialized states carry the guard's HGS1 header and CRC trailer */
-    int stub;             /* the inner library is fuzz/stub_fmi2.c (fault injection, accounting) */
-    int literal_log;      /* messages are literal text with every '%' doubled (the guard) */
-    int foreign;          /* the FMU recognises foreign component / FMU state pointers (the guard) */
-    int utf8;             /* the FMU refuses strings that are not UTF-8 with fmi2Error (the guard) */
-} Model;
+/* The FMI 2.0 functions the host drives, X(name, mask), mask being the states where the call is allowed: the
+ * one list of them in fuzz/, in the shape of the guard's FMI2_FUNCTIONS (fmus/guard/fmi2_api.h), which can
+ * replace it (S_* and M_* name the oracle's states as the guard's do); the guard answers the functions of
+ * FMI2_HOST_FUNCTIONS itself. */
+enum { S_INSTANTIATED = ST_INST, S_INIT = ST_INIT, S_STEP_COMPLETE = ST_SC, S_STEP_FAILED = ST_SF,
+       S_STEP_IN_PROGRESS = 0, S_FATAL = ST_FATAL, M_RESET = ST_LIVE, M_SET = ST_INST | ST_INIT | ST_SC,
+       M_GET = ST_INIT | ST_SC | ST_SF | ST_TERM | ST_ERR, M_STATUS = ST_SC | ST_SF | ST_TERM };
+#define FMI2_FUNCTIONS(X)                                                                                  \
+    X(Instantiate, 0) X(FreeInstance, M_RESET | S_FATAL) X(SetupExperiment, S_INSTANTIATED)                \
+    X(EnterInitializationMode, S_INSTANTIATED) X(ExitInitializationMode, S_INIT)                           \
+    X(Terminate, S_STEP_COMPLETE | S_STEP_FAILED) X(Reset, M_RESET)                                        \
+    X(GetReal, M_GET) X(GetInteger, M_GET) X(GetBoolean, M_GET) X(GetString, M_GET)                        \
+    X(SetReal, M_SET) X(SetInteger, M_SET) X(SetBoolean, M_SET) X(SetString, M_SET)                        \
+    X(GetFMUstate, M_RESET) X(SetFMUstate, M_RESET) X(FreeFMUstate, M_RESET)                               \
+    X(SerializedFMUstateSize, M_RESET) X(SerializeFMUstate, M_RESET) X(DeSerializeFMUstate, M_RESET)       \
+    X(GetDirectionalDerivative, M_GET) X(SetRealInputDerivatives, M_SET) X(GetRealOutputDerivatives,       \
+    M_GET & ~S_INIT) X(DoStep, S_STEP_COMPLETE) X(CancelStep, S_STEP_IN_PROGRESS)                          \
+    X(GetStatus, M_STATUS) X(GetRealStatus, M_STATUS) X(GetIntegerStatus, M_STATUS)                        \
+    X(GetBooleanStatus, M_STATUS) X(GetStringStatus, M_STATUS)
+#define FMI2_HOST_FUNCTIONS(X) X(GetTypesPlatform, 0) X(GetVersion, 0) X(SetDebugLogging, M_RESET)
 
-/* ---------------------------------------------------------------- the API of the FMU */
-typedef struct {
-    fmi2GetTypesPlatformTYPE *GetTypesPlatform;
-    fmi2GetVersionTYPE *GetVersion;
-    fmi2SetDebugLoggingTYPE *SetDebugLogging;
-    fmi2InstantiateTYPE *Instantiate;
-    fmi2FreeInstanceTYPE *FreeInstance;
-    fmi2SetupExperimentTYPE *SetupExperiment;
-    fmi2EnterInitializationModeTYPE *EnterInitializationMode;
-    fmi2ExitInitializationModeTYPE *ExitInitializationMode;
-    fmi2TerminateTYPE *Terminate;
-    fmi2ResetTYPE *Reset;
-    fmi2GetRealTYPE *GetReal;
-    fmi2GetIntegerTYPE *GetInteger;
-    fmi2GetBooleanTYPE *GetBoolean;
-    fmi2GetStringTYPE *GetString;
-    fmi2SetRealTYPE *SetReal;
-    fmi2SetIntegerTYPE *SetInteger;
-    fmi2SetBooleanTYPE *SetBoolean;
-    fmi2SetStringTYPE *SetString;
-    fmi2GetFMUstateTYPE *GetFMUstate;
-    fmi2SetFMUstateTYPE *SetFMUstate;
-    fmi2FreeFMUstateTYPE *FreeFMUstate;
-    fmi2SerializedFMUstateSizeTYPE *SerializedFMUstateSize;
-    fmi2SerializeFMUstateTYPE *SerializeFMUstate;
-    fmi2DeSerializeFMUstateTYPE *DeSerializeFMUstate;
-    fmi2GetDirectionalDerivativeTYPE *GetDirectionalDerivative;
-    fmi2SetRealInputDerivativesTYPE *SetRealInputDerivatives;
-    fmi2GetRealOutputDerivativesTYPE *GetRealOutputDerivatives;
-    fmi2DoStepTYPE *DoStep;
-    fmi2CancelStepTYPE *CancelStep;
-    fmi2GetStatusTYPE *GetStatus;
-    fmi2GetRealStatusTYPE *GetRealStatus;
-    fmi2GetIntegerStatusTYPE *GetIntegerStatus;
-    fmi2GetBooleanStatusTYPE *GetBooleanStatus;
-    fmi2GetStringStatusTYPE *GetStringStatus;
-} Fmi2Api;
+enum {
+    F_SETUP = F_HOST_N, F_ENTER, F_GET_R, F_GET_I, F_GET_B, F_GET_S, F_SET_R, F_SET_I, F_SET_B, F_SET_S,
+    F_DIR_DER, F_SET_IN_DER, F_GET_OUT_DER, F_CANCEL, F_STATUS, F_STATUS_R, F_STATUS_I, F_STATUS_B, F_STATUS_S,
+    F_N
+};
 
-/* The stub's control interface (fuzz/stub_fmi2.c); NULL members when the inner is not the stub. */
-typedef struct {
-    void (*fault)(const unsigned char *bytes, size_t n);
-    void (*live)(int *nonfatal_instances, int *states, int *saw_fatal);
-    void (*reap)(void);
-} StubApi;
-
-/* ---------------------------------------------------------------- the engine */
-/* The engine_* functions the tools call are declared in fmi_host.h; the model as target.tbl gave it: */
-const Model *engine_model(void);
+int h_instantiate(int k, int name_mode, int type, int guid_mode, int res_mode, int cb_mode,
+                  int visible, int logging);
+int h_status(int k, int which, int kind, int null_val);
+int h_derivatives(int k, int which, size_t n, const fmi2ValueReference *vrs, fmi2Integer order,
+                  double value, int null_arr);
 
 #endif
