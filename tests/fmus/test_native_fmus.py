@@ -124,6 +124,7 @@ def _compile_model(tmp_path, iface, name):
     for f in ("config.h", "model.c"):
         shutil.copy2(HERE / name / f, src / f)
     (src / "model_interface.h").write_text(I.model_interface_header(iface, "{test}"))
+    (src / "hers_laws.h").write_text(I.law_table_header())  # the build generates it beside the model's header
     proc = subprocess.run(["gcc", "-std=c99", "-fsyntax-only", "-Wall", f"-I{src}", f"-I{_fmi_headers(2)}",
                            str(src / "model.c"), str(src / "hers_slave.c")], capture_output=True, text=True)
     return proc.returncode, proc.stderr
