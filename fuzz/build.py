@@ -42,8 +42,8 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from fmus.guard.guard import (GUARD_SOURCE, INNER_SUFFIX, building_python, find_fmi2_headers,  # noqa: E402
-                              generate_header)
+from fmus.guard.guard import (BACKEND_SOURCES, GUARD_INCLUDES, GUARD_SOURCE, INNER_SUFFIX,  # noqa: E402
+                              building_python, find_fmi2_headers, generate_header)
 from fuzz.model_table import write_table  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -174,7 +174,7 @@ class GuardTarget:
             # over pythonfmu the guard is the shipped one (it records this Python); the stub needs no Python
             python = building_python() if self.inner == "pythonfmu" else None
             (Path(tmp) / "guard_tables.h").write_text(generate_header(md, python), encoding="ascii")
-            includes = [Path(tmp), find_fmi2_headers()]
+            includes = [Path(tmp), find_fmi2_headers(), *GUARD_INCLUDES]
             defines = ['GUARD_TABLES_HEADER="guard_tables.h"']
             if self.inner == "stub":
                 _compile_so([HERE / "stub_fmi2.c"], inner, includes, defines, coverage, f"stub for {ident}")
@@ -184,7 +184,7 @@ class GuardTarget:
                     plain.replace(inner)  # pythonfmu's binary, as it ships
             else:
                 raise ValueError(f"inner must be 'stub' or 'pythonfmu' but was {self.inner!r}")
-            _compile_so([GUARD_SOURCE], lib / f"{ident}.so", includes, defines, coverage,
+            _compile_so([GUARD_SOURCE, *BACKEND_SOURCES], lib / f"{ident}.so", includes, defines, coverage,
                         f"guard for {ident}")
         options = {"stateformat": "hgs1", "literallog": "1", "foreign": "1", "utf8": "1"}
         if self.inner == "stub":
@@ -279,7 +279,7 @@ def native_fmi3_target(name: str) -> CTarget:
     return CTarget(name, sources=source_files(3), fmu=_native_fmu3(name), fmi_version=3,
                    options={"stateformat": "hgs3", "foreign": "1"},
                    summary=f"{name}, native FMI 3.0 (fmus/native)",
-                   coverage_sources=["fmi3_api.c", "hers_slave.c", "model.c", "pyfmt.c", "pyerr.c", "pyrandom.c"])
+                   coverage_sources=["fmi3_api.c", "fmu_core.c", "hers_slave.c", "model.c", "pyfmt.c", "pyerr.c", "pyrandom.c"])
 
 
 def _native_fmu2(name: str) -> Callable[[Path], Path]:
@@ -299,7 +299,7 @@ def native_fmi2_target(name: str) -> CTarget:
     return CTarget(name, sources=source_files(2), fmu=_native_fmu2(name),
                    options={"stateformat": "hgs1", "literallog": "1", "foreign": "1", "utf8": "1"},
                    summary=f"{name}, native FMI 2.0 (fmus/native)",
-                   coverage_sources=["hers_slave.c", "fmi2_inner.c", "model.c", "pyfmt.c", "pyerr.c",
+                   coverage_sources=["hers_slave.c", "fmi2_native.c", "fmu_core.c", "model.c", "pyfmt.c", "pyerr.c",
                                      "pyrandom.c"])
 
 

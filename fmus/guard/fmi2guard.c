@@ -1,20 +1,13 @@
 /*
- * fmi2guard.c - native FMI 2.0 Co-Simulation guard layer for pythonfmu 0.7.0 FMUs.
+ * fmi2guard.c - the FMI 2.0 co-simulation shell over the core (fmus/native/src/fmu_core.c) and a backend:
+ * pythonfmu 0.7's library in a guarded pythonfmu FMU (fmi2_pythonfmu.c, built by fmus/guard/guard.py into
+ * binaries/linux64/<id>.so) or the C model of a native FMU (fmus/native/src/fmi2_native.c).  The same
+ * rules, checks and messages in front of both.  The per-FMU tables (value references, causality,
+ * variability, initial, names, capability flags, GUID) come from the generated header GUARD_TABLES_HEADER
+ * (default "guard_tables.h"), written from modelDescription.xml by guard.py; a value reference is found
+ * in its type's direct table (guard_slot) with one range check.
  *
- * The guard is compiled by fmus/guard/guard.py into binaries/linux64/<id>.so; the original pythonfmu
- * library is renamed to <id>_pythonfmu.so ("inner") and dlopen'ed (RTLD_NOW | RTLD_LOCAL) from the
- * directory of the guard itself in the first fmi2Instantiate.  The per-FMU tables (value references,
- * causality, variability, initial, names, capability flags, GUID) come from the generated header
- * GUARD_TABLES_HEADER (default "guard_tables.h"), written from modelDescription.xml.
- *
- * The inner library takes Python's C API from the process.  If the process has none (a host without
- * Python), the guard first dlopens (RTLD_NOW | RTLD_GLOBAL) a libpython: $HERS_FMU_LIBPYTHON, else the
- * path of the building interpreter recorded in the header, else its soname on the loader's path; if
- * none loads, fmi2Instantiate fails with one message naming each and its dlerror.  Before pythonfmu
- * starts the interpreter, its home is set to that libpython's prefix (load_python, set_python_home).
- * A header without that record (the fuzz stub) loads no Python.
- *
- * What the guard adds on top of pythonfmu:
+ * What the guard adds on top of the backend:
  *  - an FMI 2.0 CS state machine (table below); calls not allowed in the current state, unknown value
  *    references, wrong-type value references, non-settable variables, NULL arrays, non-finite Reals,
  *    non-positive / non-finite step sizes are rejected with fmi2Error and a logged message, without
@@ -55,16 +48,6 @@
  *    size than fmi2SerializedFMUstateSize gave (pythonfmu copies `size` bytes whatever its state's length);
  *  - each FMU state is on its instance's list; fmi2FreeInstance frees those the host did not free.
  *  Each of these rules came from fuzz/ (the C host under the sanitizers; docs/robustness.md, D11-D21).
- *
- * Built with -DGUARD_STATIC_INNER=<prefix> (the native FMUs, fmus/native/src/fmi2_native.c), the inner is
- * not pythonfmu's library but FMI 2.0 functions named <prefix>fmi2... linked into the same binary: the same
- * state machine, checks and messages in front of a C model, with no dlopen.
- *
- * The inner library is never dlclose'd: pythonfmu's library owns a Python worker thread and Python
- * objects whose code lives in it; unloading it while the interpreter runs is unsafe, and a host that
- * reloads the guard (fmpy dlcloses the FMU library in freeInstance) simply gets the same handle back
- * from dlopen.  The only global mutable state is that handle plus the resolved function table,
- * initialised once under a mutex.
  *
  * ---------------------------------------------------------------------------------------------------
  * Implemented state table (FMI 2.0.x, section 4.2.4 "state machine of calling sequence from master to
@@ -111,19 +94,12 @@
  * to return the required status information"): there is never an asynchronous step in progress.
  * ---------------------------------------------------------------------------------------------------
  */
-#ifndef GUARD_STATIC_INNER
-#define _GNU_SOURCE /* dladdr, RTLD_DEFAULT, realpath */
-#include <dlfcn.h>
-#include <pthread.h>
-#include <sys/stat.h>
-#endif
 #include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi2Functions.h"
+#include "fmi2_api.h"
+#include "fmu_core.h"
 
 /* ------------------------------------------------------------------ variable table types */
 enum { T_REAL = 0, T_INTEGER = 1, T_BOOLEAN = 2, T_STRING = 3 };
@@ -146,6 +122,8 @@ typedef struct {
  *   GUARD_CAN_GET_AND_SET_FMU_STATE, GUARD_CAN_SERIALIZE_FMU_STATE, GUARD_PROVIDES_DIRECTIONAL_DERIVATIVE,
  *   GUARD_CAN_INTERPOLATE_INPUTS, GUARD_MAX_OUTPUT_DERIVATIVE_ORDER,
  *   guard_vars[4][], guard_nvars[4]  (per type, sorted by value reference),
+ *   guard_slot[4][GUARD_VR_DIRECT]  (per type, the variable of each value reference below GUARD_VR_DIRECT),
+ *   GUARD_VR_SPARSE  (1 if some value reference is not below GUARD_VR_DIRECT),
  *   guard_default_category[5]  (category used for messages without one, per status),
  *   guard_log_categories[], GUARD_N_LOG_CATEGORIES */
 
@@ -154,336 +132,6 @@ static const char *const causality_names[6] = {"parameter", "calculatedParameter
                                                "output", "local", "independent"};
 static const char *const variability_names[5] = {"constant", "fixed", "tunable", "discrete",
                                                  "continuous"};
-/* ------------------------------------------------------------------ inner library */
-typedef struct {
-    fmi2InstantiateTYPE *Instantiate;
-    fmi2FreeInstanceTYPE *FreeInstance;
-    fmi2SetupExperimentTYPE *SetupExperiment;
-    fmi2EnterInitializationModeTYPE *EnterInitializationMode;
-    fmi2ExitInitializationModeTYPE *ExitInitializationMode;
-    fmi2TerminateTYPE *Terminate;
-    fmi2ResetTYPE *Reset;
-    fmi2GetRealTYPE *GetReal;
-    fmi2GetIntegerTYPE *GetInteger;
-    fmi2GetBooleanTYPE *GetBoolean;
-    fmi2GetStringTYPE *GetString;
-    fmi2SetRealTYPE *SetReal;
-    fmi2SetIntegerTYPE *SetInteger;
-    fmi2SetBooleanTYPE *SetBoolean;
-    fmi2SetStringTYPE *SetString;
-    fmi2GetFMUstateTYPE *GetFMUstate;
-    fmi2SetFMUstateTYPE *SetFMUstate;
-    fmi2FreeFMUstateTYPE *FreeFMUstate;
-    fmi2SerializedFMUstateSizeTYPE *SerializedFMUstateSize;
-    fmi2SerializeFMUstateTYPE *SerializeFMUstate;
-    fmi2DeSerializeFMUstateTYPE *DeSerializeFMUstate;
-    fmi2GetDirectionalDerivativeTYPE *GetDirectionalDerivative;
-    fmi2SetRealInputDerivativesTYPE *SetRealInputDerivatives;
-    fmi2GetRealOutputDerivativesTYPE *GetRealOutputDerivatives;
-    fmi2DoStepTYPE *DoStep;
-    fmi2CancelStepTYPE *CancelStep;
-    fmi2GetStatusTYPE *GetStatus;
-    fmi2GetRealStatusTYPE *GetRealStatus;
-    fmi2GetIntegerStatusTYPE *GetIntegerStatus;
-    fmi2GetBooleanStatusTYPE *GetBooleanStatus;
-    fmi2GetStringStatusTYPE *GetStringStatus;
-} InnerApi;
-
-#ifdef GUARD_STATIC_INNER
-/* The inner FMI 2.0 functions are linked into this library under the prefix GUARD_STATIC_INNER (the native
- * FMUs of fmus/native: the guard's state machine, checks and messages around a C model), so there is no
- * dlopen, no libdl and no libpthread.  The messages that name pythonfmu say what the inner is instead. */
-#define GUARD_PASTE2(a, b) a##b
-#define GUARD_PASTE(a, b) GUARD_PASTE2(a, b)
-#define GUARD_INNER(f) GUARD_PASTE(GUARD_STATIC_INNER, fmi2##f)
-#define GUARD_DECLARE_INNER(f) extern fmi2##f##TYPE GUARD_INNER(f);
-GUARD_DECLARE_INNER(Instantiate) GUARD_DECLARE_INNER(FreeInstance) GUARD_DECLARE_INNER(SetupExperiment)
-GUARD_DECLARE_INNER(EnterInitializationMode) GUARD_DECLARE_INNER(ExitInitializationMode)
-GUARD_DECLARE_INNER(Terminate) GUARD_DECLARE_INNER(Reset) GUARD_DECLARE_INNER(GetReal)
-GUARD_DECLARE_INNER(GetInteger) GUARD_DECLARE_INNER(GetBoolean) GUARD_DECLARE_INNER(GetString)
-GUARD_DECLARE_INNER(SetReal) GUARD_DECLARE_INNER(SetInteger) GUARD_DECLARE_INNER(SetBoolean)
-GUARD_DECLARE_INNER(SetString) GUARD_DECLARE_INNER(GetFMUstate) GUARD_DECLARE_INNER(SetFMUstate)
-GUARD_DECLARE_INNER(FreeFMUstate) GUARD_DECLARE_INNER(SerializedFMUstateSize)
-GUARD_DECLARE_INNER(SerializeFMUstate) GUARD_DECLARE_INNER(DeSerializeFMUstate)
-GUARD_DECLARE_INNER(GetDirectionalDerivative) GUARD_DECLARE_INNER(SetRealInputDerivatives)
-GUARD_DECLARE_INNER(GetRealOutputDerivatives) GUARD_DECLARE_INNER(DoStep) GUARD_DECLARE_INNER(CancelStep)
-GUARD_DECLARE_INNER(GetStatus) GUARD_DECLARE_INNER(GetRealStatus) GUARD_DECLARE_INNER(GetIntegerStatus)
-GUARD_DECLARE_INNER(GetBooleanStatus) GUARD_DECLARE_INNER(GetStringStatus)
-static InnerApi g_api = {
-    GUARD_INNER(Instantiate), GUARD_INNER(FreeInstance), GUARD_INNER(SetupExperiment),
-    GUARD_INNER(EnterInitializationMode), GUARD_INNER(ExitInitializationMode), GUARD_INNER(Terminate),
-    GUARD_INNER(Reset), GUARD_INNER(GetReal), GUARD_INNER(GetInteger), GUARD_INNER(GetBoolean),
-    GUARD_INNER(GetString), GUARD_INNER(SetReal), GUARD_INNER(SetInteger), GUARD_INNER(SetBoolean),
-    GUARD_INNER(SetString), GUARD_INNER(GetFMUstate), GUARD_INNER(SetFMUstate), GUARD_INNER(FreeFMUstate),
-    GUARD_INNER(SerializedFMUstateSize), GUARD_INNER(SerializeFMUstate), GUARD_INNER(DeSerializeFMUstate),
-    GUARD_INNER(GetDirectionalDerivative), GUARD_INNER(SetRealInputDerivatives),
-    GUARD_INNER(GetRealOutputDerivatives), GUARD_INNER(DoStep), GUARD_INNER(CancelStep), GUARD_INNER(GetStatus),
-    GUARD_INNER(GetRealStatus), GUARD_INNER(GetIntegerStatus), GUARD_INNER(GetBooleanStatus),
-    GUARD_INNER(GetStringStatus)};
-#ifndef GUARD_INNER_WHAT
-#define GUARD_INNER_WHAT "the model"
-#endif
-#ifndef GUARD_SYNC_NOTE
-#define GUARD_SYNC_NOTE "the model steps synchronously"
-#endif
-
-static int load_inner(char *err, size_t errlen, char *warn, size_t warnlen) {
-    (void)err;
-    (void)errlen;
-    (void)warn;
-    (void)warnlen;
-    return 1;
-}
-#else
-#define GUARD_INNER_WHAT "the pythonfmu library (" GUARD_INNER_LIB ")"
-#define GUARD_SYNC_NOTE "pythonfmu steps synchronously"
-
-static pthread_mutex_t g_lock = PTHREAD_MUTEX_INITIALIZER;
-static void *g_handle = NULL; /* never dlclose'd, see top of file */
-static InnerApi g_api;
-
-static void guard_anchor(void) {}
-
-#ifdef GUARD_LIBPYTHON_SONAME
-/* pythonfmu's library does not link libpython: it takes Py* from the process (a Python host has them).
- * In a host without Python the guard loads the libpython of the interpreter that built the FMU first,
- * RTLD_GLOBAL so that the inner library binds to it.  The generated header records that interpreter:
- * GUARD_PYTHON_VERSION, GUARD_PYTHON_EXECUTABLE, GUARD_PYTHON_SHARED (Py_ENABLE_SHARED),
- * GUARD_LIBPYTHON_PATH (LIBDIR/INSTSONAME, "" for a static build) and GUARD_LIBPYTHON_SONAME. */
-#define GUARD_LIBPYTHON_ENV "HERS_FMU_LIBPYTHON"
-
-static void append(char *buf, size_t len, const char *fmt, ...) {
-    size_t used = strlen(buf);
-    va_list ap;
-    if (used + 1 >= len) return;
-    va_start(ap, fmt);
-    vsnprintf(buf + used, len - used, fmt, ap);
-    va_end(ap);
-}
-
-/* dlopen RTLD_GLOBAL; on failure the dlerror goes to why */
-static void *open_python(const char *what, char *why, size_t whylen) {
-    void *h = dlopen(what, RTLD_NOW | RTLD_GLOBAL);
-    if (h == NULL) {
-        const char *e = dlerror();
-        snprintf(why, whylen, "%s", e ? e : "unknown dlopen error");
-    }
-    return h;
-}
-
-static int is_file(const char *path) {
-    struct stat st;
-    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
-}
-
-/* The prefix whose lib/pythonX.Y holds the standard library of the libpython at lib_path: searched
- * upwards from the library's directory (as CPython searches from its executable's), so that a
- * non-Python host finds the stdlib that belongs to this libpython.  0 if none is found. */
-static int find_python_home(const char *lib_path, const char *xy, char *home, size_t homelen) {
-    static const char *const landmarks[] = {"lib/python%s/os.py", "lib64/python%s/os.py"};
-    char dir[4096], probe[4300], rel[64];
-    char *slash;
-    size_t i;
-    if (realpath(lib_path, dir) == NULL) return 0;
-    while ((slash = strrchr(dir, '/')) != NULL) {
-        *slash = '\0'; /* dir = its parent; "" is the root */
-        for (i = 0; i < sizeof landmarks / sizeof landmarks[0]; i++) {
-            snprintf(rel, sizeof rel, landmarks[i], xy);
-            snprintf(probe, sizeof probe, "%s/%s", dir, rel);
-            if (is_file(probe)) {
-                snprintf(home, homelen, "%s", dir[0] ? dir : "/");
-                return 1;
-            }
-        }
-    }
-    return 0;
-}
-
-/* pythonfmu 0.7 starts the interpreter with a bare Py_Initialize, so CPython takes its standard library
- * from the first `python3` on the host's PATH (or, with none, from the working directory upwards), not
- * from the libpython it runs in.  Measured with pyenv's 3.11.7 and PATH=/usr/bin:/bin: Debian's
- * /usr/lib/python3.11, and "No module named 'math'".  So while the interpreter is not running yet, the
- * guard sets its home to the prefix of the libpython in the process (unless the user set PYTHONHOME). */
-static void set_python_home(void *is_initialized_sym, char *warn, size_t warnlen) {
-    static wchar_t whome[4096]; /* static storage, as the C API asks */
-    int (*is_initialized)(void);
-    const char *(*get_version)(void);
-    void (*set_home)(const wchar_t *);
-    void *s;
-    Dl_info info;
-    char xy[16], home[4096];
-    const char *v, *dot;
-    size_t n;
-    memset(&info, 0, sizeof info);
-    memcpy(&is_initialized, &is_initialized_sym, sizeof is_initialized);
-    if (is_initialized()) return; /* a Python host: its interpreter is running */
-    s = dlsym(RTLD_DEFAULT, "Py_GetVersion");
-    if (s == NULL) return;
-    memcpy(&get_version, &s, sizeof get_version);
-    s = dlsym(RTLD_DEFAULT, "Py_SetPythonHome");
-    if (s == NULL) return;
-    memcpy(&set_home, &s, sizeof set_home);
-    v = get_version(); /* "3.11.7 (main, ...": safe before Py_Initialize */
-    dot = v ? strchr(v, '.') : NULL;
-    if (dot == NULL) return;
-    n = (size_t)(dot - v) + 1 + strspn(dot + 1, "0123456789");
-    if (n >= sizeof xy) return;
-    snprintf(xy, sizeof xy, "%.*s", (int)n, v);
-    if (strncmp(GUARD_PYTHON_VERSION, xy, n) != 0 ||
-        (GUARD_PYTHON_VERSION[n] != '\0' && GUARD_PYTHON_VERSION[n] != '.')) /* another X.Y */
-        append(warn, warnlen, "%sthe libpython in the process is Python %.*s, this FMU was built by Python %s",
-               warn[0] ? "; " : "", (int)strcspn(v, " "), v, GUARD_PYTHON_VERSION);
-    {
-        const char *ph = getenv("PYTHONHOME");
-        if (ph != NULL && ph[0] != '\0') return; /* the user's choice */
-    }
-    if (!dladdr(is_initialized_sym, &info) || info.dli_fname == NULL ||
-        !find_python_home(info.dli_fname, xy, home, sizeof home)) {
-        append(warn, warnlen, "%sno standard library (lib/python%s/os.py) found above %s, so the interpreter "
-               "looks for it from the first python3 on PATH", warn[0] ? "; " : "", xy,
-               info.dli_fname ? info.dli_fname : "the libpython in the process");
-        return;
-    }
-    if (mbstowcs(whome, home, sizeof whome / sizeof whome[0]) >= sizeof whome / sizeof whome[0]) {
-        append(warn, warnlen, "%scannot pass %s to Py_SetPythonHome (not in the host's locale)",
-               warn[0] ? "; " : "", home);
-        return;
-    }
-    set_home(whome);
-}
-
-/* Python's C API in the process: there already (a Python host, LD_PRELOAD, an earlier FMU) or loaded
- * here; the interpreter itself is started by pythonfmu.  Returns 1 on success; on failure writes ONE
- * message naming everything tried to err.  Called under g_lock, which is per FMU library: two FMUs
- * instantiated at the same time from two threads can both get here (dlopen is thread-safe;
- * pythonfmu's own interpreter start is not safe against that either). */
-static int load_python(char *err, size_t errlen, char *warn, size_t warnlen) {
-    void *sym = dlsym(RTLD_DEFAULT, "Py_IsInitialized");
-    if (sym == NULL) {
-        const char *env = getenv(GUARD_LIBPYTHON_ENV);
-        const char *loaded = NULL;
-        char tried[3072] = "", why[1024], env_why[1024] = "";
-        void *h = NULL;
-        if (env != NULL && env[0] != '\0') {
-            h = open_python(env, env_why, sizeof env_why);
-            if (h) loaded = env;
-            else append(tried, sizeof tried, "%s=%s (%s)", GUARD_LIBPYTHON_ENV, env, env_why);
-        } else {
-            append(tried, sizeof tried, "%s (not set)", GUARD_LIBPYTHON_ENV);
-        }
-        if (h == NULL && GUARD_PYTHON_SHARED) {
-            h = open_python(GUARD_LIBPYTHON_PATH, why, sizeof why);
-            if (h) loaded = GUARD_LIBPYTHON_PATH;
-            else append(tried, sizeof tried, "; %s, recorded at build time (%s)", GUARD_LIBPYTHON_PATH, why);
-        } else if (h == NULL) {
-            append(tried, sizeof tried, "; no path recorded at build time: the Python that built this FMU "
-                   "is not a shared build (Py_ENABLE_SHARED=0)");
-        }
-        if (h == NULL) {
-            h = open_python(GUARD_LIBPYTHON_SONAME, why, sizeof why);
-            if (h) loaded = GUARD_LIBPYTHON_SONAME;
-            else append(tried, sizeof tried, "; %s on the dynamic loader's search path (%s)",
-                        GUARD_LIBPYTHON_SONAME, why);
-        }
-        if (h == NULL) {
-            /* the recorded strings go in as arguments: a path may hold a '%' */
-            snprintf(err, errlen, "cannot load libpython, which %s needs in a host without Python. Tried: %s. "
-                     "This FMU was built by Python %s (%s): the host machine needs the shared library of that "
-                     "Python version (%s); set %s to its path, or preload it with LD_PRELOAD", GUARD_INNER_WHAT,
-                     tried, GUARD_PYTHON_VERSION, GUARD_PYTHON_EXECUTABLE, GUARD_LIBPYTHON_SONAME,
-                     GUARD_LIBPYTHON_ENV);
-            return 0;
-        }
-        if (env_why[0] != '\0') /* the override did not load: say so, or a typo goes unnoticed */
-            snprintf(warn, warnlen, "%s=%s does not load (%s); loaded %s instead", GUARD_LIBPYTHON_ENV, env,
-                     env_why, loaded);
-        sym = dlsym(h, "Py_IsInitialized");
-        if (sym == NULL) {
-            snprintf(err, errlen, "%s is not a libpython (it has no Py_IsInitialized); %s needs the shared "
-                     "library of Python %s (%s)", loaded, GUARD_INNER_WHAT, GUARD_PYTHON_VERSION,
-                     GUARD_LIBPYTHON_SONAME);
-            return 0; /* the handle stays open: never dlclose, see top of file */
-        }
-    }
-    set_python_home(sym, warn, warnlen);
-    return 1;
-}
-#endif
-
-/* Returns 1 on success; on failure writes a message to err.  warn gets what the host should know even
- * though the load succeeded. */
-static int load_inner(char *err, size_t errlen, char *warn, size_t warnlen) {
-    int ok = 1;
-    pthread_mutex_lock(&g_lock);
-    if (g_handle == NULL) {
-        Dl_info info;
-        char path[4096];
-        const char *slash;
-        size_t dirlen;
-        void *h;
-        InnerApi api;
-        memset(&api, 0, sizeof api);
-#ifdef GUARD_LIBPYTHON_SONAME
-        if (!load_python(err, errlen, warn, warnlen)) {
-            ok = 0;
-            goto done;
-        }
-#else
-        (void)warn;
-        (void)warnlen;
-#endif
-        if (!dladdr((void *)(size_t)&guard_anchor, &info) || info.dli_fname == NULL) {
-            snprintf(err, errlen, "dladdr failed to locate the guard library");
-            ok = 0;
-            goto done;
-        }
-        slash = strrchr(info.dli_fname, '/');
-        dirlen = slash ? (size_t)(slash - info.dli_fname) : 0;
-        if (dirlen + 2 + strlen(GUARD_INNER_LIB) > sizeof path) {
-            snprintf(err, errlen, "path of the guard library is too long");
-            ok = 0;
-            goto done;
-        }
-        if (slash)
-            snprintf(path, sizeof path, "%.*s/%s", (int)dirlen, info.dli_fname, GUARD_INNER_LIB);
-        else
-            snprintf(path, sizeof path, "./%s", GUARD_INNER_LIB);
-        h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-        if (h == NULL) {
-            const char *e = dlerror();
-            snprintf(err, errlen, "cannot load %s: %s", path, e ? e : "unknown dlopen error");
-            ok = 0;
-            goto done;
-        }
-#define LOAD(field)                                                                                \
-    do {                                                                                           \
-        void *sym = dlsym(h, "fmi2" #field);                                                       \
-        if (sym == NULL) {                                                                         \
-            snprintf(err, errlen, "%s does not export fmi2" #field, path);                         \
-            ok = 0;                                                                                \
-            goto done; /* handle is leaked on purpose (never dlclose) */                           \
-        }                                                                                          \
-        memcpy(&api.field, &sym, sizeof sym);                                                      \
-    } while (0)
-        LOAD(Instantiate); LOAD(FreeInstance); LOAD(SetupExperiment); LOAD(EnterInitializationMode);
-        LOAD(ExitInitializationMode); LOAD(Terminate); LOAD(Reset);
-        LOAD(GetReal); LOAD(GetInteger); LOAD(GetBoolean); LOAD(GetString);
-        LOAD(SetReal); LOAD(SetInteger); LOAD(SetBoolean); LOAD(SetString);
-        LOAD(GetFMUstate); LOAD(SetFMUstate); LOAD(FreeFMUstate); LOAD(SerializedFMUstateSize);
-        LOAD(SerializeFMUstate); LOAD(DeSerializeFMUstate); LOAD(GetDirectionalDerivative);
-        LOAD(SetRealInputDerivatives); LOAD(GetRealOutputDerivatives); LOAD(DoStep); LOAD(CancelStep);
-        LOAD(GetStatus); LOAD(GetRealStatus); LOAD(GetIntegerStatus); LOAD(GetBooleanStatus);
-        LOAD(GetStringStatus);
-#undef LOAD
-        g_api = api;
-        g_handle = h;
-    }
-done:
-    pthread_mutex_unlock(&g_lock);
-    return ok;
-}
-
-#endif
 
 /* ------------------------------------------------------------------ instance */
 enum {
@@ -497,95 +145,48 @@ enum {
     S_ERROR = 1 << 7,
     S_FATAL = 1 << 8
 };
+static const char *const state_names[9] = {"instantiated", "initializationMode", "stepComplete", "stepInProgress",
+                                           "stepFailed", "stepCanceled", "terminated", "error", "fatal"};
 
-#define M_SET_DEBUG_LOGGING (S_INSTANTIATED | S_INIT | S_STEP_COMPLETE | S_STEP_IN_PROGRESS |        \
-                             S_STEP_FAILED | S_STEP_CANCELED | S_TERMINATED | S_ERROR)
 #define M_RESET (S_INSTANTIATED | S_INIT | S_STEP_COMPLETE | S_STEP_FAILED | S_STEP_CANCELED |       \
                  S_TERMINATED | S_ERROR)
-#define M_FREE_INSTANCE (M_RESET | S_FATAL)
-#define M_SETUP_EXPERIMENT S_INSTANTIATED
-#define M_ENTER_INIT S_INSTANTIATED
-#define M_EXIT_INIT S_INIT
-#define M_TERMINATE (S_STEP_COMPLETE | S_STEP_FAILED)
 #define M_GET (S_INIT | S_STEP_COMPLETE | S_STEP_FAILED | S_STEP_CANCELED | S_TERMINATED | S_ERROR)
 #define M_SET (S_INSTANTIATED | S_INIT | S_STEP_COMPLETE)
-#define M_FMU_STATE M_RESET
-#define M_DIR_DER M_GET
-#define M_SET_INPUT_DER (S_INSTANTIATED | S_INIT | S_STEP_COMPLETE)
-#define M_GET_OUTPUT_DER (S_STEP_COMPLETE | S_STEP_FAILED | S_STEP_CANCELED | S_TERMINATED | S_ERROR)
-#define M_DO_STEP S_STEP_COMPLETE
-#define M_CANCEL_STEP S_STEP_IN_PROGRESS
-#define M_GET_STATUS (S_STEP_COMPLETE | S_STEP_IN_PROGRESS | S_STEP_FAILED | S_TERMINATED)
+#define M_STATUS (S_STEP_COMPLETE | S_STEP_IN_PROGRESS | S_STEP_FAILED | S_TERMINATED)
+#define M_SET_DEBUG_LOGGING (M_RESET | S_STEP_IN_PROGRESS)
+#define MASK_OF(f, mask) M_##f = (mask),
+enum { FMI2_FUNCTIONS(MASK_OF) M_NONE = 0 };
+#undef MASK_OF
 
 #define GUARD_MAGIC 0x48475244u /* "HGRD" */
 #define STATE_MAGIC 0x48475331u /* "HGS1" */
 
+static Fmi2Api g_api; /* the backend's functions, set in the first fmi2Instantiate */
+
 typedef struct {
+    FmuCore core; /* first: the core's callbacks get it */
     unsigned magic;
     fmi2Component inner;
     fmi2CallbackFunctions host;    /* copy of the host's callbacks */
     fmi2CallbackFunctions innercb; /* what the inner library gets; componentEnvironment = this */
     char *name;
-    fmi2Boolean loggingOn;
     size_t ncat;
     char **cats;
-    unsigned state;
-    int worst; /* worst status logged by the inner during the current call */
-    int stop_defined; /* fmi2SetupExperiment: stopTimeDefined, stopTime */
-    double stop_time;
-    struct GuardFMUstate *states; /* FMU states made by this instance and not freed yet */
 } Guard;
 
-typedef struct GuardFMUstate {
+typedef struct {
+    FmuStateLink link; /* first: on its owner's list */
     unsigned magic;
     fmi2FMUstate inner;
     unsigned state; /* FMI state of the instance when the FMU state was taken */
-    Guard *owner;   /* the instance whose inner library made `inner` */
-    struct GuardFMUstate *next;
 } GuardFMUstate;
-
-/* Each FMU state is on its owner's list, so that fmi2FreeInstance can free the ones the host did not
- * (FMI 2.0 section 2.1.5: fmi2FreeInstance frees all memory allocated by the FMU's functions). */
-static void unlink_state(GuardFMUstate *w) {
-    GuardFMUstate **pp;
-    if (w->owner == NULL) return;
-    for (pp = &w->owner->states; *pp; pp = &(*pp)->next)
-        if (*pp == w) {
-            *pp = w->next;
-            break;
-        }
-    w->owner = NULL;
-    w->next = NULL;
-}
-
-static void link_state(Guard *g, GuardFMUstate *w) {
-    unlink_state(w);
-    w->owner = g;
-    w->next = g->states;
-    g->states = w;
-}
 
 static fmi2Status free_inner(Guard *g, const char *fname, fmi2FMUstate *inner);
 
 static void drop_state(GuardFMUstate *w) {
-    unlink_state(w);
+    core_unlink_state(&w->link);
     w->magic = 0;
     free(w);
-}
-
-static const char *state_name(unsigned s) {
-    switch (s) {
-    case S_INSTANTIATED: return "instantiated";
-    case S_INIT: return "initializationMode";
-    case S_STEP_COMPLETE: return "stepComplete";
-    case S_STEP_IN_PROGRESS: return "stepInProgress";
-    case S_STEP_FAILED: return "stepFailed";
-    case S_STEP_CANCELED: return "stepCanceled";
-    case S_TERMINATED: return "terminated";
-    case S_ERROR: return "error";
-    case S_FATAL: return "fatal";
-    default: return "unknown";
-    }
 }
 
 static char *dup_string(const char *s) {
@@ -604,12 +205,13 @@ static int category_enabled(const Guard *g, const char *category) {
 }
 
 /* Forward one message (literal text) to the host, filtered. */
-static void emit(const Guard *g, int status, const char *category, const char *text) {
+static void emit(const FmuCore *core, int status, const char *category, const char *text) {
+    const Guard *g = (const Guard *)core;
     const char *cat = category;
     int sidx = status < 0 ? 0 : (status > 4 ? 4 : status);
     if (g->host.logger == NULL) return;
     if (cat == NULL || cat[0] == '\0') cat = guard_default_category[sidx];
-    if (status < fmi2Warning && !(g->loggingOn && category_enabled(g, cat))) return;
+    if (status < fmi2Warning && !(g->core.logging_on && category_enabled(g, cat))) return;
     {
         /* The text goes out as the format with every '%' doubled and no variadic arguments:
          * a formatting host prints the text, and a host that cannot format varargs (ctypes,
@@ -626,15 +228,13 @@ static void emit(const Guard *g, int status, const char *category, const char *t
     }
 }
 
-/* The guard's own messages (printf-style, formatted here). */
-static void glog(const Guard *g, int status, const char *fmt, ...) {
-    char buf[5120]; /* fmi2Instantiate's libpython error names every path tried */
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    emit(g, status, NULL, buf);
-}
+/* fmi2Instantiate's libpython error names every path tried: 5120 */
+static const FmuVersion FMI2 = {state_names, S_ERROR, S_FATAL,
+                                "an earlier call returned fmi2Fatal; only fmi2FreeInstance is possible", 5120, 2048,
+                                emit};
+
+#define glog(g, ...) core_log(&(g)->core, __VA_ARGS__)
+#define reject(g, ...) ((fmi2Status)core_reject(&(g)->core, __VA_ARGS__))
 
 /* Logger handed to the inner library.  pythonfmu passes the message as 'format' without arguments,
  * so it is forwarded verbatim (never interpreted as a format). */
@@ -646,29 +246,13 @@ static void inner_logger(fmi2ComponentEnvironment env, fmi2String instanceName, 
     if (g == NULL || g->magic != GUARD_MAGIC) return;
     if (st < fmi2OK || st > fmi2Fatal) {
         /* hosts index tables by the status: it must be one of the five; the call fails */
-        if (g->worst < fmi2Error) g->worst = fmi2Error;
+        core_logged(&g->core, fmi2Error);
         glog(g, fmi2Error, "the inner library logged a message with the invalid status %d: %s", st,
              message ? message : "");
         return;
     }
-    if (st > g->worst) g->worst = st;
-    emit(g, st, category, message ? message : "");
-}
-
-static void set_error(Guard *g) {
-    if (g->state != S_FATAL) g->state = S_ERROR;
-}
-
-/* Reject a call: log an error, enter the error state, return fmi2Error. */
-static fmi2Status reject(Guard *g, const char *fmt, ...) {
-    char buf[2048];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    emit(g, fmi2Error, NULL, buf);
-    set_error(g);
-    return fmi2Error;
+    core_logged(&g->core, st);
+    emit(&g->core, st, category, message ? message : "");
 }
 
 static Guard *as_guard(fmi2Component c) {
@@ -677,26 +261,17 @@ static Guard *as_guard(fmi2Component c) {
     return g;
 }
 
-static int allowed(Guard *g, const char *fname, unsigned mask) {
-    if (g->state & mask) return 1;
-    if (g->state == S_FATAL)
-        glog(g, fmi2Error, "%s is not allowed in state fatal (an earlier call returned fmi2Fatal; only "
-                           "fmi2FreeInstance is possible)", fname);
-    else
-        reject(g, "%s is not allowed in state %s", fname, state_name(g->state));
-    return 0;
-}
-
 /* Null component or foreign pointer: cannot log (no callbacks), just fail. */
-#define ENTER(fname, mask)                                                                         \
+#define ENTER_MASK(fname, mask)                                                                    \
     Guard *g = as_guard(c);                                                                        \
     if (g == NULL) return fmi2Error;                                                               \
-    if (!allowed(g, fname, mask)) return fmi2Error
+    if (!core_allowed(&g->core, fname, mask)) return fmi2Error
+#define ENTER(f) ENTER_MASK("fmi2" #f, M_##f)
 
 /* Combine the inner status with what the inner logged during the call and update the state. */
 static fmi2Status finish(Guard *g, const char *fname, fmi2Status inner_status, int discard_ok) {
     static const char *const names[5] = {"fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal"};
-    int r = (int)inner_status, said = 0;
+    int r = (int)inner_status, said = 0, worst = g->core.worst;
     if (r < fmi2OK || r > fmi2Pending) {
         glog(g, fmi2Error, "%s: inner library returned the invalid status %d", fname, r);
         r = fmi2Error, said = 1;
@@ -706,31 +281,32 @@ static fmi2Status finish(Guard *g, const char *fname, fmi2Status inner_status, i
                            "supported by the guard)", fname);
         r = fmi2Error, said = 1;
     }
-    if (g->worst >= fmi2Discard && g->worst > r) r = g->worst;
+    if (worst >= fmi2Discard && worst > r) r = worst;
     if (r == fmi2Discard && !discard_ok) {
         glog(g, fmi2Error, "%s: the slave reported fmi2Discard, which %s cannot return; treated as "
                            "fmi2Error", fname, fname);
         r = fmi2Error, said = 1;
     }
     /* a failure always reaches the host with a reason */
-    if (r >= fmi2Discard && g->worst < fmi2Warning && !said)
+    if (r >= fmi2Discard && worst < fmi2Warning && !said)
         glog(g, r, "%s: the inner library returned %s without a message", fname, names[r]);
-    if (r == fmi2Error) set_error(g);
-    if (r == fmi2Fatal) g->state = S_FATAL;
-    return (fmi2Status)r;
+    return (fmi2Status)core_finish(&g->core, r);
 }
 
-#define BEGIN_INNER(g) ((g)->worst = fmi2OK)
+#define BEGIN_INNER(g) ((g)->core.worst = fmi2OK)
 
 /* ------------------------------------------------------------------ variable lookup */
 static const GuardVar *find_var(int type, fmi2ValueReference vr) {
-    size_t lo = 0, hi = guard_nvars[type];
-    const GuardVar *tab = guard_vars[type];
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (tab[mid].vr == vr) return &tab[mid];
-        if (tab[mid].vr < vr) lo = mid + 1;
-        else hi = mid;
+    if (vr < GUARD_VR_DIRECT) return guard_slot[type][vr];
+    if (GUARD_VR_SPARSE) { /* the value references beyond the direct table */
+        size_t lo = 0, hi = guard_nvars[type];
+        const GuardVar *tab = guard_vars[type];
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo) / 2;
+            if (tab[mid].vr == vr) return &tab[mid];
+            if (tab[mid].vr < vr) lo = mid + 1;
+            else hi = mid;
+        }
     }
     return NULL;
 }
@@ -817,11 +393,11 @@ static fmi2Status check_set(Guard *g, const char *fname, int type, const fmi2Val
     for (i = 0; i < nvr; i++) {
         const GuardVar *v = find_var(type, vr[i]);
         if (v == NULL) return unknown_vr(g, fname, type, vr[i]);
-        if (!settable(v, g->state))
+        if (!settable(v, g->core.state))
             return reject(g, "%s: %s (vr %u, causality=%s, variability=%s) cannot be set in state "
                              "%s: %s", fname, v->name, (unsigned)v->vr, causality_names[v->causality],
-                          variability_names[v->variability], state_name(g->state),
-                          settable_rule(v, g->state));
+                          variability_names[v->variability], core_state_name(&g->core, g->core.state),
+                          settable_rule(v, g->core.state));
         if (type == T_REAL) {
             double x = ((const fmi2Real *)value)[i];
             if (!isfinite(x))
@@ -848,13 +424,8 @@ FMI2_Export fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingO
     size_t i, j;
     char **cats = NULL;
     fmi2Status result = fmi2OK;
-    ENTER("fmi2SetDebugLogging", M_SET_DEBUG_LOGGING);
-    if (nCategories > 0 && categories == NULL)
-        return reject(g, "fmi2SetDebugLogging: categories is NULL but nCategories = %lu",
-                      (unsigned long)nCategories);
-    for (i = 0; i < nCategories; i++)
-        if (categories[i] == NULL)
-            return reject(g, "fmi2SetDebugLogging: categories[%lu] is NULL", (unsigned long)i);
+    ENTER_MASK("fmi2SetDebugLogging", M_SET_DEBUG_LOGGING);
+    if (core_check_categories(&g->core, "fmi2SetDebugLogging", nCategories, categories)) return fmi2Error;
     if (nCategories > 0) {
         cats = (char **)calloc(nCategories, sizeof *cats);
         if (cats == NULL) return reject(g, "fmi2SetDebugLogging: out of memory");
@@ -879,36 +450,10 @@ FMI2_Export fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingO
     free(g->cats);
     g->cats = cats;
     g->ncat = nCategories;
-    g->loggingOn = loggingOn ? fmi2True : fmi2False;
+    g->core.logging_on = loggingOn ? 1 : 0;
     /* not forwarded: the inner must keep reporting everything to the guard */
     return result;
 }
-
-#ifndef GUARD_STATIC_INNER
-/* pythonfmu 0.7 reads <resources>/slavemodule.txt, <resources> being fmuResourceLocation with every "%20"
- * made a space and the first "file://" removed, and without that file it calls a NULL class object (the
- * host segfaulted).  1 if the file is readable. */
-static int pythonfmu_resources_ok(const char *uri) {
-    char path[4096];
-    const char *p;
-    char *f;
-    size_t n = 0;
-    FILE *fh;
-    for (p = uri; *p && n + 1 < sizeof path; n++) {
-        if (strncmp(p, "%20", 3) == 0) path[n] = ' ', p += 3;
-        else path[n] = *p++;
-    }
-    if (*p) return 0;
-    path[n] = '\0';
-    if ((f = strstr(path, "file://")) != NULL) memmove(f, f + 7, strlen(f + 7) + 1);
-    if (strlen(path) + sizeof "/slavemodule.txt" > sizeof path) return 0;
-    strcat(path, "/slavemodule.txt");
-    fh = fopen(path, "r");
-    if (fh == NULL) return 0;
-    fclose(fh);
-    return 1;
-}
-#endif
 
 static void *default_alloc(size_t nobj, size_t size) { return calloc(nobj, size); }
 static void default_free(void *obj) { free(obj); }
@@ -918,12 +463,12 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
                                           const fmi2CallbackFunctions *functions, fmi2Boolean visible,
                                           fmi2Boolean loggingOn) {
     Guard tmp, *g;
-    char err[4600], warn[1200];
+    char err[5120], warn[1200];
     if (functions == NULL) return NULL;
     memset(&tmp, 0, sizeof tmp);
+    core_init(&tmp.core, &FMI2, S_INSTANTIATED, loggingOn);
     tmp.host = *functions;
     tmp.name = (char *)(instanceName ? instanceName : "?");
-    tmp.loggingOn = loggingOn;
     if (instanceName == NULL || instanceName[0] == '\0') {
         glog(&tmp, fmi2Error, "fmi2Instantiate: instanceName must be a non-empty string");
         return NULL;
@@ -944,20 +489,17 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
                               "resources folder but was %s", fmuResourceLocation ? "not UTF-8" : "NULL");
         return NULL;
     }
-#ifndef GUARD_STATIC_INNER /* a C model reads no resources */
-    if (!pythonfmu_resources_ok(fmuResourceLocation)) {
-        glog(&tmp, fmi2Error, "fmi2Instantiate: fmuResourceLocation %s is not the resources folder of %s "
-                              "(it has no slavemodule.txt)", fmuResourceLocation, GUARD_MODEL_IDENTIFIER);
+    if (!backend_resources_ok(fmuResourceLocation, err, sizeof err)) {
+        glog(&tmp, fmi2Error, "fmi2Instantiate: %s", err);
         return NULL;
     }
-#endif
     if (fmuGUID == NULL || strcmp(fmuGUID, GUARD_GUID) != 0) {
         glog(&tmp, fmi2Error, "fmi2Instantiate: GUID mismatch: expected %s but got %s", GUARD_GUID,
              fmuGUID ? fmuGUID : "NULL");
         return NULL;
     }
     warn[0] = '\0';
-    if (!load_inner(err, sizeof err, warn, sizeof warn)) {
+    if (!backend_load(&g_api, err, sizeof err, warn, sizeof warn)) {
         glog(&tmp, fmi2Error, "fmi2Instantiate: %s", err);
         return NULL;
     }
@@ -975,8 +517,7 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
         return NULL;
     }
     g->magic = GUARD_MAGIC;
-    g->loggingOn = loggingOn ? fmi2True : fmi2False;
-    g->state = S_INSTANTIATED;
+    core_init(&g->core, &FMI2, S_INSTANTIATED, loggingOn);
     g->innercb.logger = inner_logger;
     g->innercb.allocateMemory = functions->allocateMemory ? functions->allocateMemory : default_alloc;
     g->innercb.freeMemory = functions->freeMemory ? functions->freeMemory : default_free;
@@ -986,7 +527,7 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
     g->inner = g_api.Instantiate(instanceName, fmuType, fmuGUID, fmuResourceLocation, &g->innercb,
                                  visible, fmi2True /* always: pythonfmu drops all messages otherwise */);
     if (g->inner == NULL) {
-        glog(g, fmi2Error, "fmi2Instantiate: " GUARD_INNER_WHAT " failed to instantiate %s", instanceName);
+        glog(g, fmi2Error, "fmi2Instantiate: %s failed to instantiate %s", backend_what, instanceName);
         g->magic = 0;
         free(g->name);
         free(g);
@@ -995,25 +536,29 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
     return g;
 }
 
+/* an FMU state the host did not free, freed with its instance */
+static void free_left_over(FmuCore *core, FmuStateLink *link) {
+    Guard *g = (Guard *)core;
+    GuardFMUstate *w = (GuardFMUstate *)link;
+    free_inner(g, "fmi2FreeInstance", &w->inner);
+    drop_state(w);
+}
+
 FMI2_Export void fmi2FreeInstance(fmi2Component c) {
     size_t i;
     Guard *g = as_guard(c);
     if (g == NULL) return;
-    if (!(g->state & M_FREE_INSTANCE)) {
+    if (!(g->core.state & M_FreeInstance)) {
         /* stepInProgress only; cannot happen with pythonfmu */
-        glog(g, fmi2Error, "fmi2FreeInstance is not allowed in state %s", state_name(g->state));
+        glog(g, fmi2Error, "fmi2FreeInstance is not allowed in state %s", core_state_name(&g->core, g->core.state));
         return;
     }
     /* Not after fmi2Fatal: pythonfmu has already released its Python object then, and its
      * fmi2FreeInstance releases it again; the host's next garbage collection segfaulted (measured,
      * pythonfmu 0.7.0, every time within 6 fatal instances).  The inner instance is leaked instead,
      * and so are the inner parts of its FMU states. */
-    while (g->states) {
-        GuardFMUstate *w = g->states;
-        free_inner(g, "fmi2FreeInstance", &w->inner);
-        drop_state(w);
-    }
-    if (g->inner && g->state != S_FATAL) g_api.FreeInstance(g->inner);
+    core_free_states(&g->core, free_left_over);
+    if (g->inner && g->core.state != S_FATAL) g_api.FreeInstance(g->inner);
     g->inner = NULL;
     g->magic = 0;
     for (i = 0; i < g->ncat; i++) free(g->cats[i]);
@@ -1027,60 +572,56 @@ FMI2_Export fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranc
                                            fmi2Real tolerance, fmi2Real startTime,
                                            fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
     fmi2Status r;
-    ENTER("fmi2SetupExperiment", M_SETUP_EXPERIMENT);
-    if (!isfinite(startTime))
-        return reject(g, "fmi2SetupExperiment: startTime must be finite but was %g", startTime);
-    if (toleranceDefined && !isfinite(tolerance))
-        return reject(g, "fmi2SetupExperiment: tolerance must be finite but was %g", tolerance);
-    if (stopTimeDefined && !(isfinite(stopTime) && stopTime >= startTime))
-        return reject(g, "fmi2SetupExperiment: stopTime must be finite and >= startTime = %g but was "
-                         "%g", startTime, stopTime);
+    ENTER(SetupExperiment);
+    if (core_check_experiment(&g->core, "fmi2SetupExperiment", toleranceDefined, tolerance, startTime,
+                              stopTimeDefined, stopTime))
+        return fmi2Error;
     BEGIN_INNER(g);
     r = finish(g, "fmi2SetupExperiment",
                g_api.SetupExperiment(g->inner, toleranceDefined, tolerance, startTime, stopTimeDefined,
                                      stopTime), 0);
     if (r <= fmi2Warning) {
-        g->stop_defined = stopTimeDefined ? 1 : 0;
-        g->stop_time = stopTime;
+        g->core.stop_defined = stopTimeDefined ? 1 : 0;
+        g->core.stop_time = stopTime;
     }
     return r;
 }
 
 FMI2_Export fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
     fmi2Status r;
-    ENTER("fmi2EnterInitializationMode", M_ENTER_INIT);
+    ENTER(EnterInitializationMode);
     BEGIN_INNER(g);
     r = finish(g, "fmi2EnterInitializationMode", g_api.EnterInitializationMode(g->inner), 0);
-    if (r <= fmi2Warning) g->state = S_INIT;
+    if (r <= fmi2Warning) g->core.state = S_INIT;
     return r;
 }
 
 FMI2_Export fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     fmi2Status r;
-    ENTER("fmi2ExitInitializationMode", M_EXIT_INIT);
+    ENTER(ExitInitializationMode);
     BEGIN_INNER(g);
     r = finish(g, "fmi2ExitInitializationMode", g_api.ExitInitializationMode(g->inner), 0);
-    if (r <= fmi2Warning) g->state = S_STEP_COMPLETE;
+    if (r <= fmi2Warning) g->core.state = S_STEP_COMPLETE;
     return r;
 }
 
 FMI2_Export fmi2Status fmi2Terminate(fmi2Component c) {
     fmi2Status r;
-    ENTER("fmi2Terminate", M_TERMINATE);
+    ENTER(Terminate);
     BEGIN_INNER(g);
     r = finish(g, "fmi2Terminate", g_api.Terminate(g->inner), 0);
-    if (r <= fmi2Warning) g->state = S_TERMINATED;
+    if (r <= fmi2Warning) g->core.state = S_TERMINATED;
     return r;
 }
 
 FMI2_Export fmi2Status fmi2Reset(fmi2Component c) {
     fmi2Status r;
-    ENTER("fmi2Reset", M_RESET);
+    ENTER(Reset);
     BEGIN_INNER(g);
     r = finish(g, "fmi2Reset", g_api.Reset(g->inner), 0);
     if (r <= fmi2Warning) {
-        g->state = S_INSTANTIATED;
-        g->stop_defined = 0;
+        g->core.state = S_INSTANTIATED;
+        g->core.stop_defined = 0;
     }
     return r;
 }
@@ -1090,7 +631,7 @@ FMI2_Export fmi2Status fmi2Reset(fmi2Component c) {
     FMI2_Export fmi2Status fmi2Get##Fn(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, \
                                        VT value[]) {                                               \
         fmi2Status chk;                                                                            \
-        ENTER("fmi2Get" #Fn, M_GET);                                                               \
+        ENTER(Get##Fn);                                                                     \
         if (nvr == 0) return fmi2OK;                                                               \
         chk = check_get(g, "fmi2Get" #Fn, T, vr, nvr, value);                                      \
         if (chk != fmi2OK) return chk;                                                             \
@@ -1102,7 +643,7 @@ FMI2_Export fmi2Status fmi2Reset(fmi2Component c) {
     FMI2_Export fmi2Status fmi2Set##Fn(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, \
                                        const VT value[]) {                                         \
         fmi2Status chk;                                                                            \
-        ENTER("fmi2Set" #Fn, M_SET);                                                               \
+        ENTER(Set##Fn);                                                                     \
         if (nvr == 0) return fmi2OK;                                                               \
         chk = check_set(g, "fmi2Set" #Fn, T, vr, nvr, value);                                      \
         if (chk != fmi2OK) return chk;                                                             \
@@ -1147,7 +688,7 @@ static int check_can_serialize(Guard *g, const char *fname) {
  * (the state is leaked then). */
 static fmi2Status free_inner(Guard *g, const char *fname, fmi2FMUstate *inner) {
     fmi2Status r = fmi2OK;
-    if (*inner != NULL && g->state != S_FATAL) {
+    if (*inner != NULL && g->core.state != S_FATAL) {
         BEGIN_INNER(g);
         r = finish(g, fname, g_api.FreeFMUstate(g->inner, inner), 0);
     }
@@ -1160,7 +701,7 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) 
     GuardFMUstate *w = NULL;
     fmi2Status r, r2;
     unsigned taken;
-    ENTER("fmi2GetFMUstate", M_FMU_STATE);
+    ENTER(GetFMUstate);
     if (!check_can_get_set(g, "fmi2GetFMUstate")) return fmi2Error;
     if (FMUstate == NULL) return reject(g, "fmi2GetFMUstate: FMUstate is NULL");
     if (*FMUstate != NULL) {
@@ -1175,7 +716,7 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) 
         return r2 > r ? r2 : r;
     }
     if (fresh == NULL) return reject(g, "fmi2GetFMUstate: inner library returned a NULL state");
-    taken = g->state;
+    taken = g->core.state;
     if (w == NULL) {
         w = (GuardFMUstate *)calloc(1, sizeof *w);
         if (w == NULL) {
@@ -1188,7 +729,7 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) 
         r2 = free_inner(g, "fmi2GetFMUstate", &w->inner); /* overwrite an existing state */
         if (r2 > r) r = r2;
     }
-    link_state(g, w);
+    core_own_state(&g->core, &w->link);
     w->inner = fresh;
     w->state = taken;
     return r;
@@ -1197,7 +738,7 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) 
 FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     GuardFMUstate *w;
     fmi2Status r;
-    ENTER("fmi2SetFMUstate", M_FMU_STATE);
+    ENTER(SetFMUstate);
     if (!check_can_get_set(g, "fmi2SetFMUstate")) return fmi2Error;
     if (FMUstate == NULL) return reject(g, "fmi2SetFMUstate: FMUstate is NULL");
     w = as_state(FMUstate);
@@ -1205,7 +746,7 @@ FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
         return reject(g, "fmi2SetFMUstate: FMUstate is not a valid state of this FMU");
     BEGIN_INNER(g);
     r = finish(g, "fmi2SetFMUstate", g_api.SetFMUstate(g->inner, w->inner), 0);
-    if (r <= fmi2Warning) g->state = w->state;
+    if (r <= fmi2Warning) g->core.state = w->state;
     return r;
 }
 
@@ -1214,7 +755,7 @@ FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
     fmi2Status r = fmi2OK;
     Guard *g = as_guard(c);
     if (g == NULL) return fmi2Error;
-    if (g->state == S_FATAL) {
+    if (g->core.state == S_FATAL) {
         /* Do not touch the inner library; release the wrapper, leak the inner state. */
         if (FMUstate != NULL && (w = as_state(*FMUstate)) != NULL) {
             drop_state(w);
@@ -1224,7 +765,7 @@ FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
                            "leaked)");
         return fmi2Error;
     }
-    if (!allowed(g, "fmi2FreeFMUstate", M_FMU_STATE)) return fmi2Error;
+    if (!core_allowed(&g->core, "fmi2FreeFMUstate", M_FreeFMUstate)) return fmi2Error;
     if (!check_can_get_set(g, "fmi2FreeFMUstate")) return fmi2Error;
     if (FMUstate == NULL) return reject(g, "fmi2FreeFMUstate: FMUstate is NULL");
     if (*FMUstate == NULL) return fmi2OK; /* FMI 2.0: ignored */
@@ -1240,37 +781,14 @@ FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 }
 
 #define SER_HEADER 8
-#define SER_TRAILER 8
-
-/* FNV-1a of the GUID: tells this FMU's serialized states from those of any other FMU (or build). */
-static unsigned guid_hash(void) {
-    const unsigned char *p = (const unsigned char *)GUARD_GUID;
-    unsigned h = 2166136261u;
-    while (*p) {
-        h ^= *p++;
-        h *= 16777619u;
-    }
-    return h;
-}
-
-/* CRC-32 (IEEE 802.3, reflected, as zlib) */
-static unsigned crc32_of(const fmi2Byte *data, size_t n) {
-    unsigned crc = 0xFFFFFFFFu;
-    size_t i;
-    int k;
-    for (i = 0; i < n; i++) {
-        crc ^= (unsigned char)data[i];
-        for (k = 0; k < 8; k++) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    return crc ^ 0xFFFFFFFFu;
-}
+#define SER_TRAILER CORE_SER_TRAILER
 
 FMI2_Export fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate,
                                                   size_t *size) {
     GuardFMUstate *w;
     size_t inner_size = 0;
     fmi2Status r;
-    ENTER("fmi2SerializedFMUstateSize", M_FMU_STATE);
+    ENTER(SerializedFMUstateSize);
     if (!check_can_serialize(g, "fmi2SerializedFMUstateSize")) return fmi2Error;
     if (size == NULL) return reject(g, "fmi2SerializedFMUstateSize: size is NULL");
     w = as_state(FMUstate);
@@ -1286,20 +804,12 @@ FMI2_Export fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate 
     return r;
 }
 
-static void put_u32(fmi2Byte *p, unsigned v) {
-    p[0] = (fmi2Byte)(v >> 24); p[1] = (fmi2Byte)(v >> 16); p[2] = (fmi2Byte)(v >> 8); p[3] = (fmi2Byte)v;
-}
-static unsigned get_u32(const fmi2Byte *p) {
-    const unsigned char *u = (const unsigned char *)p;
-    return ((unsigned)u[0] << 24) | ((unsigned)u[1] << 16) | ((unsigned)u[2] << 8) | (unsigned)u[3];
-}
-
 FMI2_Export fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
                                              fmi2Byte serializedState[], size_t size) {
     GuardFMUstate *w;
     size_t inner_size = 0;
     fmi2Status r;
-    ENTER("fmi2SerializeFMUstate", M_FMU_STATE);
+    ENTER(SerializeFMUstate);
     if (!check_can_serialize(g, "fmi2SerializeFMUstate")) return fmi2Error;
     w = as_state(FMUstate);
     if (w == NULL || w->inner == NULL)
@@ -1316,15 +826,13 @@ FMI2_Export fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUst
     if (inner_size > (size_t)-1 - SER_HEADER - SER_TRAILER || size != inner_size + SER_HEADER + SER_TRAILER)
         return reject(g, "fmi2SerializeFMUstate: size must be %lu (fmi2SerializedFMUstateSize) but was %lu",
                       (unsigned long)(inner_size + SER_HEADER + SER_TRAILER), (unsigned long)size);
-    put_u32(serializedState, STATE_MAGIC);
-    put_u32(serializedState + 4, w->state);
+    core_seal_header((unsigned char *)serializedState, STATE_MAGIC, w->state);
     BEGIN_INNER(g);
     r = finish(g, "fmi2SerializeFMUstate",
                g_api.SerializeFMUstate(g->inner, w->inner, serializedState + SER_HEADER,
                                        size - SER_HEADER - SER_TRAILER), 0);
     if (r <= fmi2Warning) {
-        put_u32(serializedState + size - SER_TRAILER, guid_hash());
-        put_u32(serializedState + size - 4, crc32_of(serializedState, size - 4));
+        core_seal((unsigned char *)serializedState, size, GUARD_GUID);
     }
     return r;
 }
@@ -1335,21 +843,14 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte s
     fmi2FMUstate fresh = NULL;
     unsigned st;
     fmi2Status r, r2;
-    ENTER("fmi2DeSerializeFMUstate", M_FMU_STATE);
+    ENTER(DeSerializeFMUstate);
     if (!check_can_serialize(g, "fmi2DeSerializeFMUstate")) return fmi2Error;
     if (serializedState == NULL) return reject(g, "fmi2DeSerializeFMUstate: serializedState is NULL");
     if (FMUstate == NULL) return reject(g, "fmi2DeSerializeFMUstate: FMUstate is NULL");
-    if (size < SER_HEADER + SER_TRAILER || get_u32(serializedState) != STATE_MAGIC)
-        return reject(g, "fmi2DeSerializeFMUstate: not a serialized state of this FMU (bad header)");
-    if (get_u32(serializedState + size - SER_TRAILER) != guid_hash())
-        return reject(g, "fmi2DeSerializeFMUstate: the serialized state belongs to another FMU (GUID "
-                         "differs from %s) or is truncated", GUARD_GUID);
-    if (get_u32(serializedState + size - 4) != crc32_of(serializedState, size - 4))
-        return reject(g, "fmi2DeSerializeFMUstate: the serialized state is corrupted (CRC-32 mismatch)");
-    st = get_u32(serializedState + 4);
-    /* one state in which a state can have been taken (stepCanceled is never reached here) */
-    if (st == 0 || (st & (st - 1)) != 0 || !(st & M_FMU_STATE & ~(unsigned)S_STEP_CANCELED))
-        return reject(g, "fmi2DeSerializeFMUstate: invalid FMI state %u in serialized state", st);
+    /* stepCanceled is never reached here */
+    if (core_open(&g->core, "fmi2DeSerializeFMUstate", (const unsigned char *)serializedState, size, SER_HEADER,
+                  STATE_MAGIC, GUARD_GUID, "GUID", M_DeSerializeFMUstate & ~(unsigned)S_STEP_CANCELED, &st))
+        return fmi2Error;
     if (*FMUstate != NULL) {
         w = as_state(*FMUstate);
         if (w == NULL)
@@ -1377,7 +878,7 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte s
         r2 = free_inner(g, "fmi2DeSerializeFMUstate", &w->inner);
         if (r2 > r) r = r2;
     }
-    link_state(g, w);
+    core_own_state(&g->core, &w->link);
     w->inner = fresh;
     w->state = st;
     return r;
@@ -1391,7 +892,7 @@ FMI2_Export fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                                     size_t nKnown, const fmi2Real dvKnown[],
                                                     fmi2Real dvUnknown[]) {
     size_t i;
-    ENTER("fmi2GetDirectionalDerivative", M_DIR_DER);
+    ENTER(GetDirectionalDerivative);
     if (!GUARD_PROVIDES_DIRECTIONAL_DERIVATIVE)
         return reject(g, "fmi2GetDirectionalDerivative is not supported (providesDirectionalDerivative "
                          "is false in modelDescription.xml)");
@@ -1418,7 +919,7 @@ FMI2_Export fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2Va
                                                    size_t nvr, const fmi2Integer order[],
                                                    const fmi2Real value[]) {
     size_t i;
-    ENTER("fmi2SetRealInputDerivatives", M_SET_INPUT_DER);
+    ENTER(SetRealInputDerivatives);
     if (!GUARD_CAN_INTERPOLATE_INPUTS)
         return reject(g, "fmi2SetRealInputDerivatives is not supported (canInterpolateInputs is false "
                          "in modelDescription.xml)");
@@ -1447,7 +948,7 @@ FMI2_Export fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2V
                                                     size_t nvr, const fmi2Integer order[],
                                                     fmi2Real value[]) {
     size_t i;
-    ENTER("fmi2GetRealOutputDerivatives", M_GET_OUTPUT_DER);
+    ENTER(GetRealOutputDerivatives);
     if (GUARD_MAX_OUTPUT_DERIVATIVE_ORDER < 1)
         return reject(g, "fmi2GetRealOutputDerivatives is not supported (maxOutputDerivativeOrder is 0 "
                          "in modelDescription.xml)");
@@ -1470,55 +971,42 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunication
                                   fmi2Real communicationStepSize,
                                   fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
     fmi2Status r;
-    ENTER("fmi2DoStep", M_DO_STEP);
-    if (!isfinite(currentCommunicationPoint))
-        return reject(g, "fmi2DoStep: currentCommunicationPoint must be finite but was %g",
-                      currentCommunicationPoint);
-    if (!isfinite(communicationStepSize))
-        return reject(g, "fmi2DoStep: communicationStepSize must be finite but was %g",
-                      communicationStepSize);
-    if (!(communicationStepSize > 0.0))
-        return reject(g, "fmi2DoStep: communicationStepSize must be > 0 but was %g",
-                      communicationStepSize);
-    if (g->stop_defined &&
-        currentCommunicationPoint + communicationStepSize >
-            g->stop_time + 1e-9 * (g->stop_time > 1.0 ? g->stop_time
-                                                      : (g->stop_time < -1.0 ? -g->stop_time : 1.0)))
-        return reject(g, "fmi2DoStep: currentCommunicationPoint + communicationStepSize = %.17g is past "
-                         "stopTime = %.17g (fmi2SetupExperiment)",
-                      currentCommunicationPoint + communicationStepSize, g->stop_time);
+    ENTER(DoStep);
+    if (core_check_step(&g->core, "fmi2DoStep", currentCommunicationPoint, communicationStepSize,
+                        "fmi2SetupExperiment"))
+        return fmi2Error;
     BEGIN_INNER(g);
     r = finish(g, "fmi2DoStep",
                g_api.DoStep(g->inner, currentCommunicationPoint, communicationStepSize,
                             noSetFMUStatePriorToCurrentPoint), 1);
-    if (r <= fmi2Warning) g->state = S_STEP_COMPLETE;
-    else if (r == fmi2Discard) g->state = S_STEP_FAILED;
+    if (r <= fmi2Warning) g->core.state = S_STEP_COMPLETE;
+    else if (r == fmi2Discard) g->core.state = S_STEP_FAILED;
     return r;
 }
 
 FMI2_Export fmi2Status fmi2CancelStep(fmi2Component c) {
-    ENTER("fmi2CancelStep", M_CANCEL_STEP);
+    ENTER(CancelStep);
     BEGIN_INNER(g);
     return finish(g, "fmi2CancelStep", g_api.CancelStep(g->inner), 0);
 }
 
 static fmi2Status status_unavailable(Guard *g, const char *fname, int kind) {
-    glog(g, fmi2Discard, "%s: status kind %d is not available (" GUARD_SYNC_NOTE ", no "
-                         "asynchronous step is pending)", fname, kind);
+    glog(g, fmi2Discard, "%s: status kind %d is not available (%s, no asynchronous step is pending)", fname, kind,
+         backend_sync_note);
     return fmi2Discard;
 }
 
-#define STATUS_ENTER(fname)                                                                        \
-    ENTER(fname, M_GET_STATUS);                                                                    \
-    if (value == NULL) return reject(g, fname ": value is NULL")
+#define STATUS_ENTER(f)                                                                            \
+    ENTER(f);                                                                                      \
+    if (value == NULL) return reject(g, "fmi2" #f ": value is NULL")
 
 FMI2_Export fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    STATUS_ENTER("fmi2GetStatus");
+    STATUS_ENTER(GetStatus);
     return status_unavailable(g, "fmi2GetStatus", (int)s);
 }
 
 FMI2_Export fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    STATUS_ENTER("fmi2GetRealStatus");
+    STATUS_ENTER(GetRealStatus);
     if (s != fmi2LastSuccessfulTime) return status_unavailable(g, "fmi2GetRealStatus", (int)s);
     BEGIN_INNER(g);
     return finish(g, "fmi2GetRealStatus", g_api.GetRealStatus(g->inner, s, value), 1);
@@ -1526,13 +1014,13 @@ FMI2_Export fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s
 
 FMI2_Export fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s,
                                             fmi2Integer *value) {
-    STATUS_ENTER("fmi2GetIntegerStatus");
+    STATUS_ENTER(GetIntegerStatus);
     return status_unavailable(g, "fmi2GetIntegerStatus", (int)s);
 }
 
 FMI2_Export fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s,
                                             fmi2Boolean *value) {
-    STATUS_ENTER("fmi2GetBooleanStatus");
+    STATUS_ENTER(GetBooleanStatus);
     if (s != fmi2Terminated) return status_unavailable(g, "fmi2GetBooleanStatus", (int)s);
     BEGIN_INNER(g);
     return finish(g, "fmi2GetBooleanStatus", g_api.GetBooleanStatus(g->inner, s, value), 1);
@@ -1540,6 +1028,6 @@ FMI2_Export fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKin
 
 FMI2_Export fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s,
                                            fmi2String *value) {
-    STATUS_ENTER("fmi2GetStringStatus");
+    STATUS_ENTER(GetStringStatus);
     return status_unavailable(g, "fmi2GetStringStatus", (int)s);
 }

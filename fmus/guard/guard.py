@@ -37,9 +37,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 __all__ = ["guard_fmu", "generate_header", "find_fmi2_headers", "building_python", "BuildingPython",
-           "GUARD_SOURCE", "LIBPYTHON_ENV"]
+           "GUARD_SOURCE", "BACKEND_SOURCES", "GUARD_INCLUDES", "LIBPYTHON_ENV"]
 
 GUARD_SOURCE = Path(__file__).with_name("fmi2guard.c")
+#: what the guard is compiled with over pythonfmu: its backend and the version-independent core
+BACKEND_SOURCES = [Path(__file__).with_name("fmi2_pythonfmu.c"),
+                   Path(__file__).resolve().parents[1] / "native" / "src" / "fmu_core.c"]
+#: the folders of the headers those include (fmi2_api.h; fmu_core.h, hers_hash.h)
+GUARD_INCLUDES = [Path(__file__).parent, BACKEND_SOURCES[1].parent]
 INNER_SUFFIX = "_pythonfmu"
 #: the host's override of the libpython the guard loads (fmi2guard.c, load_python)
 LIBPYTHON_ENV = "HERS_FMU_LIBPYTHON"
@@ -116,6 +121,27 @@ def _flag(element: ET.Element, name: str) -> int:
     return 1 if element.get(name, "false").strip().lower() in ("true", "1") else 0
 
 
+#: The direct value-reference tables cover the value references below this (and below 4 n + 64 for n
+#: variables), larger ones are found by binary search.
+_DIRECT_LIMIT = 65536
+
+
+def _slot_tables(tables: dict[str, dict[int, tuple]]) -> list[str]:
+    """guard_slot[type][vr]: the variable of each value reference below GUARD_VR_DIRECT, so that the guard
+    finds a variable with one range check (a binary search only for the value references above)."""
+    vrs = [vr for t in _TYPES for vr in tables[t]]
+    cap = min(_DIRECT_LIMIT, 4 * len(vrs) + 64)
+    direct = 1 + max([vr for vr in vrs if vr < cap], default=0)
+    lines = [f"#define GUARD_VR_DIRECT {direct}u",
+             f"#define GUARD_VR_SPARSE {int(any(vr >= direct for vr in vrs))}",
+             f"static const GuardVar *const guard_slot[4][{direct}] = {{"]
+    for t in _TYPES:
+        index = {vr: k for k, vr in enumerate(sorted(tables[t]))}
+        cells = [f"&guard_vars_{t.lower()}[{index[vr]}]" if vr in index else "NULL" for vr in range(direct)]
+        lines += ["    {" + ", ".join(cells) + "},"]
+    return lines + ["};"]
+
+
 def generate_header(model_description: bytes | str, python: BuildingPython | None = None) -> str:
     """C header with the tables ``fmi2guard.c`` needs, from the text of modelDescription.xml.
 
@@ -188,6 +214,7 @@ def generate_header(model_description: bytes | str, python: BuildingPython | Non
             f"#define GUARD_LIBPYTHON_SONAME {_c_string(python.soname)}",
             "",
         ]
+    lines += ["#ifndef GUARD_NO_VARIABLES /* the pythonfmu backend needs only the defines */"]
     for vtype in _TYPES:
         rows = sorted(tables[vtype].items())
         body = [f"    {{{vr}u, {_CAUSALITY[c]}, {_VARIABILITY[v]}, {_INITIAL.get(i, 'I_NONE')}, "
@@ -200,11 +227,13 @@ def generate_header(model_description: bytes | str, python: BuildingPython | Non
         "guard_vars_boolean, guard_vars_string};",
         "static const size_t guard_nvars[4] = {"
         + ", ".join(f"{len(tables[t])}u" for t in _TYPES) + "};",
+        *_slot_tables(tables),
         "static const char *const guard_default_category[5] = {"
         + ", ".join(_c_string(default_category(s)) for s in range(5)) + "};",
         f"#define GUARD_N_LOG_CATEGORIES {len(categories)}u",
         "static const char *const guard_log_categories[] = {"
         + ", ".join([_c_string(c) for c in categories] or ['""']) + "};",
+        "#endif",
         "",
     ]
     return "\n".join(lines)
@@ -233,8 +262,8 @@ def _compile(header: str, out: Path, fmu_path: Path) -> None:
         (Path(tmp) / "guard_tables.h").write_text(header, encoding="ascii")
         cmd = [gcc, "-std=c99", "-O2", "-shared", "-fPIC", "-fvisibility=hidden", "-Wall",
                "-Wextra", "-Wno-unused-parameter", f"-I{tmp}", f"-I{include}",
-               '-DGUARD_TABLES_HEADER="guard_tables.h"', "-o", str(out), str(GUARD_SOURCE),
-               "-Wl,-z,defs", "-Wl,-Bsymbolic", "-ldl"]
+               *[f"-I{d}" for d in GUARD_INCLUDES], '-DGUARD_TABLES_HEADER="guard_tables.h"', "-o", str(out),
+               str(GUARD_SOURCE), *[str(f) for f in BACKEND_SOURCES], "-Wl,-z,defs", "-Wl,-Bsymbolic", "-ldl"]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0 or not out.is_file():
             raise RuntimeError(f"cannot guard {fmu_path}: gcc failed (exit {proc.returncode}):\n"

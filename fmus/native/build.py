@@ -42,16 +42,19 @@ from fmus.native import platforms as P
 
 HERE = Path(__file__).resolve().parent
 SRC = HERE / "src"
-GUARD_SOURCE = HERE.parent / "guard" / "fmi2guard.c"
+GUARD = HERE.parent / "guard"
 
 __all__ = ["build_native", "build_all_native", "buildable", "NATIVE_DIR", "source_files", "COMPILE_FLAGS"]
 
 NATIVE_DIR = I.ROOT / "fmus" / "native"
 
 #: Shared sources of every native FMU (fmus/native/src), then the version's own.
-SHARED = ["hers_slave.c", "pyfmt.c", "pyerr.c", "pyrandom.c", "hers_slave.h", "hers_types.h", "pyfmt.h", "pyerr.h",
-          "pyrandom.h", "strict_fp.h"]
-BY_VERSION = {2: ["fmi2_native.c", "fmi2_inner.c"], 3: ["fmi3_api.c"]}
+SHARED = ["fmu_core.c", "hers_slave.c", "pyfmt.c", "pyerr.c", "pyrandom.c", "fmu_core.h", "hers_hash.h", "hers_slave.h",
+          "hers_types.h", "pyfmt.h", "pyerr.h", "pyrandom.h", "strict_fp.h"]
+#: The version's shell and, for FMI 2.0, the backend under it (the shell is the guard's, of fmus/guard).
+BY_VERSION = {2: ["fmi2guard.c", "fmi2_native.c"], 3: ["fmi3_api.c"]}
+#: Files of fmus/guard in an FMI 2.0 FMU's sources/.
+FROM_GUARD = ["fmi2guard.c", "fmi2_api.h"]
 #: Flags of the binaries built here (every platform; fmus/native/platforms.py adds each one's own).
 COMPILE_FLAGS = P.COMMON_FLAGS
 PLATFORM_DIR = {2: P.HOST.fmi2, 3: P.HOST.name}  # this machine's folder
@@ -73,12 +76,11 @@ def _fmi_headers(fmi_version: int) -> Path:
 
 def _stage_sources(name: str, fmi_version: int, dest: Path) -> None:
     dest.mkdir(parents=True)
-    for f in SHARED + BY_VERSION[fmi_version]:
-        shutil.copy2(SRC / f, dest / f)
+    own = FROM_GUARD if fmi_version == 2 else []
+    for f in SHARED + BY_VERSION[fmi_version] + own:
+        shutil.copy2((GUARD if f in own else SRC) / f, dest / f)
     for f in ("config.h", "model.c"):
         shutil.copy2(HERE / name / f, dest / f)
-    if fmi_version == 2:
-        shutil.copy2(GUARD_SOURCE, dest / GUARD_SOURCE.name)
 
 
 def _digest(folder: Path) -> str:

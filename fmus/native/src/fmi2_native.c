@@ -1,16 +1,356 @@
 /*
- * fmi2_native.c - the exported FMI 2.0 functions of a native FMU (FMI_VERSION 2): the guard of the
- * pythonfmu build (fmi2guard.c, the same file) in front of the inner functions of fmi2_inner.c.  The
- * state machine, the argument checks and their messages are therefore those of the pythonfmu build by
- * construction.  guard_tables.h is generated from this FMU's modelDescription.xml by fmus/guard/guard.py.
+ * fmi2_native.c - the backend of the FMI 2.0 shell (fmi2guard.c) in a native FMU (FMI_VERSION 2): FMI 2.0
+ * functions over the slave (hers_slave.c), called the way pythonfmu calls HersSlave and returning what
+ * cppfmu returns.  The shell owns the state machine, the argument checks (every value reference reaching
+ * these functions is a variable of the type), the status mapping (an error logged during a call makes it
+ * return fmi2Error) and the serialized-state envelope, so the messages are those of the pythonfmu build.
  */
 #include "fmi_version.h"
 #if FMI_VERSION == 2
 
-#define GUARD_STATIC_INNER hers_inner_
-#define GUARD_TABLES_HEADER "guard_tables.h"
-#define GUARD_INNER_WHAT "the native model"
-#define GUARD_SYNC_NOTE "the native model steps synchronously"
-#include "fmi2guard.c"
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
+#include "fmi2_api.h"
+#include "hers_slave.h"
+
+const char *const backend_what = "the native model";
+const char *const backend_sync_note = "the native model steps synchronously";
+
+typedef struct {
+    Slave *slave;
+    fmi2CallbackFunctions cb;
+    double last_successful_time; /* fmi2LastSuccessfulTime, as cppfmu keeps it */
+} Inner;
+
+static void to_host(void *env, int status, const char *category, const char *message) {
+    Inner *in = (Inner *)env;
+    /* the message is literal text: pythonfmu passes it as the format, and the guard reads it so */
+    if (in->cb.logger)
+        in->cb.logger(in->cb.componentEnvironment, in->slave ? in->slave->name : "", (fmi2Status)status,
+                      category, message);
+}
+
+static fmi2Status unsupported(Inner *in, const char *what) {
+    char buf[160];
+    PyStr m;
+    ps_init(&m, buf, sizeof buf);
+    ps_cat(&m, "FMI function not supported: ");
+    ps_cat(&m, what);
+    slave_log(in->slave, HS_ERROR, buf);
+    return fmi2Error;
+}
+
+#define INNER(c)                   \
+    Inner *in = (Inner *)(c); \
+    (void)in
+
+static fmi2Component native_Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                                         fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                                         fmi2Boolean visible, fmi2Boolean loggingOn) {
+    Inner *in;
+    (void)fmuType;
+    (void)fmuGUID;
+    (void)fmuResourceLocation;
+    (void)visible;
+    (void)loggingOn;
+    if (functions == NULL || instanceName == NULL) return NULL;
+    in = (Inner *)calloc(1, sizeof *in);
+    if (in == NULL) return NULL;
+    in->cb = *functions;
+    in->last_successful_time = NAN;
+    in->slave = slave_new(instanceName, to_host, in);
+    if (in->slave == NULL) {
+        free(in);
+        return NULL;
+    }
+    return in;
+}
+
+static void native_FreeInstance(fmi2Component c) {
+    Inner *in = (Inner *)c;
+    slave_free(in->slave);
+    free(in);
+}
+
+static fmi2Status native_SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                                          fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
+    INNER(c);
+    (void)toleranceDefined;
+    (void)tolerance;
+    (void)stopTimeDefined;
+    (void)stopTime;
+    slave_setup_experiment(in->slave, startTime);
+    return fmi2OK;
+}
+
+static fmi2Status native_EnterInitializationMode(fmi2Component c) {
+    INNER(c);
+    return fmi2OK;
+}
+
+static fmi2Status native_ExitInitializationMode(fmi2Component c) {
+    INNER(c);
+    return (fmi2Status)slave_exit_initialization(in->slave);
+}
+
+static fmi2Status native_Terminate(fmi2Component c) {
+    INNER(c);
+    return fmi2OK;
+}
+
+static fmi2Status native_Reset(fmi2Component c) {
+    INNER(c);
+    slave_reset(in->slave);
+    return fmi2OK;
+}
+
+static fmi2Status native_GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
+    size_t i;
+    INNER(c);
+    for (i = 0; i < nvr; i++) value[i] = slave_get_real(in->slave, vr[i]);
+    return fmi2OK;
+}
+
+static fmi2Status native_GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                     fmi2Integer value[]) {
+    size_t i;
+    INNER(c);
+    for (i = 0; i < nvr; i++) value[i] = slave_get_int(in->slave, vr[i]);
+    return fmi2OK;
+}
+
+static fmi2Status native_GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                     fmi2Boolean value[]) {
+    size_t i;
+    INNER(c);
+    for (i = 0; i < nvr; i++) value[i] = slave_get_int(in->slave, vr[i]) ? fmi2True : fmi2False;
+    return fmi2OK;
+}
+
+static fmi2Status native_GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                    fmi2String value[]) {
+    INNER(c);
+    (void)vr;
+    (void)value;
+    return nvr == 0 ? fmi2OK : unsupported(in, "fmi2GetString (the model has no String variables)");
+}
+
+static fmi2Status native_SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                  const fmi2Real value[]) {
+    size_t i;
+    INNER(c);
+    for (i = 0; i < nvr; i++) slave_set_real(in->slave, vr[i], value[i]);
+    return fmi2OK;
+}
+
+static fmi2Status native_SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                     const fmi2Integer value[]) {
+    size_t i;
+    INNER(c);
+    for (i = 0; i < nvr; i++) slave_set_integer(in->slave, vr[i], value[i]);
+    return fmi2OK;
+}
+
+static fmi2Status native_SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                     const fmi2Boolean value[]) {
+    size_t i;
+    INNER(c);
+    for (i = 0; i < nvr; i++) slave_set_boolean(in->slave, vr[i], value[i]);
+    return fmi2OK;
+}
+
+static fmi2Status native_SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                    const fmi2String value[]) {
+    INNER(c);
+    (void)vr;
+    (void)value;
+    return nvr == 0 ? fmi2OK : unsupported(in, "fmi2SetString (the model has no String variables)");
+}
+
+/* ---- FMU state: a copy of the slave's struct ------------------------------------------------ */
+static fmi2Status native_GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
+    SlaveSnapshot *snap;
+    INNER(c);
+    snap = (SlaveSnapshot *)malloc(sizeof *snap);
+    if (snap == NULL) {
+        slave_log(in->slave, HS_ERROR, "fmi2GetFMUstate: out of memory");
+        return fmi2Error;
+    }
+    slave_snapshot(in->slave, snap);
+    *state = snap;
+    return fmi2OK;
+}
+
+static fmi2Status native_SetFMUstate(fmi2Component c, fmi2FMUstate state) {
+    INNER(c);
+    slave_restore(in->slave, (const SlaveSnapshot *)state, "fmi2SetFMUstate");
+    return fmi2OK; /* a refusal is logged at error: the guard returns fmi2Error (as with pythonfmu) */
+}
+
+static fmi2Status native_FreeFMUstate(fmi2Component c, fmi2FMUstate *state) {
+    SlaveSnapshot *snap;
+    INNER(c);
+    snap = (SlaveSnapshot *)*state;
+    if (snap != NULL) snap->magic = 0;
+    free(snap);
+    *state = NULL;
+    return fmi2OK;
+}
+
+static fmi2Status native_SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size) {
+    INNER(c);
+    (void)state;
+    *size = slave_serialized_size();
+    return fmi2OK;
+}
+
+static fmi2Status native_SerializeFMUstate(fmi2Component c, fmi2FMUstate state, fmi2Byte bytes[], size_t size) {
+    INNER(c);
+    if (size != slave_serialized_size()) {
+        slave_log(in->slave, HS_ERROR, "fmi2SerializeFMUstate: the buffer does not have the size given by "
+                                       "fmi2SerializedFMUstateSize");
+        return fmi2Error;
+    }
+    slave_serialize((const SlaveSnapshot *)state, (unsigned char *)bytes);
+    return fmi2OK;
+}
+
+static fmi2Status native_DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size,
+                                              fmi2FMUstate *state) {
+    SlaveSnapshot *snap;
+    INNER(c);
+    snap = (SlaveSnapshot *)malloc(sizeof *snap);
+    if (snap == NULL) {
+        slave_log(in->slave, HS_ERROR, "fmi2DeSerializeFMUstate: out of memory");
+        return fmi2Error;
+    }
+    slave_deserialize((const unsigned char *)bytes, size, snap);
+    *state = snap;
+    return fmi2OK;
+}
+
+/* ---- derivatives ------------------------------------------------------------------------------ */
+static fmi2Status native_GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference vUnknown_ref[],
+                                                   size_t nUnknown, const fmi2ValueReference vKnown_ref[],
+                                                   size_t nKnown, const fmi2Real dvKnown[], fmi2Real dvUnknown[]) {
+    INNER(c);
+#ifdef MODEL_DIRECTIONAL_DERIVATIVES
+    {
+        size_t i, j;
+        for (i = 0; i < nUnknown; i++) {
+            double sum = 0.0;
+            for (j = 0; j < nKnown; j++) {
+                double d;
+                if (model_directional_derivative(in->slave, vUnknown_ref[i], vKnown_ref[j], &d) != 0) {
+                    slave_log(in->slave, HS_ERROR, "fmi2GetDirectionalDerivative: the unknowns must be outputs "
+                                                   "and the knowns inputs");
+                    return fmi2Error;
+                }
+                sum += d * dvKnown[j];
+            }
+            dvUnknown[i] = sum;
+        }
+        return fmi2OK;
+    }
+#else
+    (void)vUnknown_ref;
+    (void)nUnknown;
+    (void)vKnown_ref;
+    (void)nKnown;
+    (void)dvKnown;
+    (void)dvUnknown;
+    return unsupported(in, "fmi2GetDirectionalDerivative");
 #endif
+}
+
+static fmi2Status native_SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                                  const fmi2Integer order[], const fmi2Real value[]) {
+    INNER(c);
+    (void)vr;
+    (void)nvr;
+    (void)order;
+    (void)value;
+    return unsupported(in, "fmi2SetRealInputDerivatives");
+}
+
+static fmi2Status native_GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
+                                                   const fmi2Integer order[], fmi2Real value[]) {
+    INNER(c);
+    (void)vr;
+    (void)nvr;
+    (void)order;
+    (void)value;
+    return unsupported(in, "fmi2GetRealOutputDerivatives");
+}
+
+/* ---- stepping ----------------------------------------------------------------------------------- */
+static fmi2Status native_DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
+                                 fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
+    INNER(c);
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (slave_do_step(in->slave, currentCommunicationPoint, communicationStepSize)) {
+        in->last_successful_time = currentCommunicationPoint + communicationStepSize;
+        return fmi2OK;
+    }
+    in->last_successful_time = currentCommunicationPoint;
+    return fmi2Discard;
+}
+
+static fmi2Status native_CancelStep(fmi2Component c) {
+    INNER(c);
+    return unsupported(in, "fmi2CancelStep");
+}
+
+static fmi2Status native_GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
+    INNER(c);
+    (void)s;
+    (void)value;
+    return unsupported(in, "fmi2GetStatus");
+}
+
+static fmi2Status native_GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
+    INNER(c);
+    if (s != fmi2LastSuccessfulTime) return unsupported(in, "fmi2GetRealStatus for this status kind");
+    *value = in->last_successful_time;
+    return fmi2OK;
+}
+
+static fmi2Status native_GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
+    INNER(c);
+    (void)s;
+    (void)value;
+    return unsupported(in, "fmi2GetIntegerStatus");
+}
+
+static fmi2Status native_GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
+    INNER(c);
+    if (s != fmi2Terminated) return unsupported(in, "fmi2GetBooleanStatus for this status kind");
+    *value = fmi2False; /* the model never asks the master to end the simulation */
+    return fmi2OK;
+}
+
+static fmi2Status native_GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
+    INNER(c);
+    (void)s;
+    (void)value;
+    return unsupported(in, "fmi2GetStringStatus");
+}
+
+#define NATIVE_OF(f, mask) native_##f,
+static const Fmi2Api native = {FMI2_FUNCTIONS(NATIVE_OF)};
+
+int backend_load(Fmi2Api *api, char *err, size_t errlen, char *warn, size_t warnlen) {
+    (void)err, (void)errlen, (void)warn, (void)warnlen;
+    *api = native;
+    return 1;
+}
+
+/* a C model reads no resources */
+int backend_resources_ok(const char *uri, char *why, size_t whylen) {
+    (void)uri, (void)why, (void)whylen;
+    return 1;
+}
+
+#endif /* FMI_VERSION == 2 */

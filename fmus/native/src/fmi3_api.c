@@ -34,7 +34,6 @@
 #if FMI_VERSION == 3
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -49,118 +48,83 @@
 #if defined(__GNUC__)
 #pragma GCC diagnostic pop
 #endif
+#include "fmu_core.h"
 #include "hers_slave.h"
 
 enum { S_INST = 1 << 0, S_INIT = 1 << 1, S_STEP = 1 << 2, S_TERM = 1 << 3, S_ERROR = 1 << 4, S_FATAL = 1 << 5 };
+static const char *const state_names[6] = {"instantiated", "initializationMode", "stepMode", "terminated", "error",
+                                           "fatal"};
 #define M_LIVE (S_INST | S_INIT | S_STEP | S_TERM | S_ERROR)
 #define M_GET (S_INIT | S_STEP | S_TERM | S_ERROR)
 #define M_SET (S_INST | S_INIT | S_STEP)
+
+/* the functions this FMU provides, with the states in which each is allowed (the table above) */
+#define FMI3_FUNCTIONS(X)                                                                                       \
+    X(SetDebugLogging, M_LIVE) X(EnterInitializationMode, S_INST) X(ExitInitializationMode, S_INIT)            \
+    X(Terminate, S_STEP) X(Reset, M_LIVE) X(GetFloat64, M_GET) X(GetInt32, M_GET) X(GetBoolean, M_GET)          \
+    X(SetFloat64, M_SET) X(SetInt32, M_SET) X(SetBoolean, M_SET) X(GetDirectionalDerivative, M_GET)             \
+    X(DoStep, S_STEP) X(GetFMUState, M_LIVE) X(SetFMUState, M_LIVE) X(SerializedFMUStateSize, M_LIVE)           \
+    X(SerializeFMUState, M_LIVE) X(DeserializeFMUState, M_LIVE)
+#define MASK_OF(f, mask) M_##f = (mask),
+enum { FMI3_FUNCTIONS(MASK_OF) M_NONE = 0 };
+#undef MASK_OF
 
 #define FMU3_MAGIC 0x484e4633u  /* "HNF3" */
 #define STATE3_MAGIC 0x48475333u /* "HGS3" */
 #define TIME_VR ((fmi3ValueReference)MODEL_N_VARIABLES) /* the independent variable `time` */
 
-typedef struct State3 State3;
-
 typedef struct {
+    FmuCore core; /* first: the core's callbacks get it */
     uint32_t magic;
     Slave *slave;
-    State3 *states; /* the FMU states this instance made (or last overwrote): freed with it */
     fmi3InstanceEnvironment env;
     fmi3LogMessageCallback log;
-    int logging_on;
-    unsigned state;
-    int stop_defined;
-    double stop_time;
     double time; /* the independent variable: startTime, then the end of the last successful step */
 } Fmu3;
 
-struct State3 {
+typedef struct {
+    FmuStateLink link; /* first: on its owner's list */
     uint32_t magic;
     unsigned state;
     double time;
-    Fmu3 *owner;
-    State3 *prev, *next; /* on owner->states */
     SlaveSnapshot snap;
-};
+} State3;
 
-static const char *state_name(unsigned s) {
-    switch (s) {
-    case S_INST: return "instantiated";
-    case S_INIT: return "initializationMode";
-    case S_STEP: return "stepMode";
-    case S_TERM: return "terminated";
-    case S_ERROR: return "error";
-    case S_FATAL: return "fatal";
-    default: return "unknown";
-    }
-}
-
-static void emit(const Fmu3 *f, int status, const char *category, const char *text) {
+static void emit(const FmuCore *core, int status, const char *category, const char *text) {
     static const char *const by_status[5] = {"logAll", "logStatusWarning", "logStatusDiscard", "logStatusError",
                                              "logStatusFatal"};
+    const Fmu3 *f = (const Fmu3 *)core;
     if (f->log == NULL) return;
-    if (status < HS_WARNING && !f->logging_on) return;
+    if (status < HS_WARNING && !f->core.logging_on) return;
     if (category == NULL || category[0] == '\0') category = by_status[status < 0 ? 0 : (status > 4 ? 4 : status)];
     f->log(f->env, (fmi3Status)status, category, text);
 }
 
+static const FmuVersion FMI3 = {state_names, S_ERROR, S_FATAL, "only fmi3FreeInstance is possible", HERS_MSG_MAX,
+                                HERS_MSG_MAX, emit};
+
 /* the slave's messages (literal text, status and category as in the Python build) */
 static void from_slave(void *env, int status, const char *category, const char *message) {
-    emit((const Fmu3 *)env, status, category, message);
+    Fmu3 *f = (Fmu3 *)env;
+    core_logged(&f->core, status);
+    emit(&f->core, status, category, message);
 }
 
-static void flog(Fmu3 *f, int status, const char *fmt, ...) {
-    char buf[HERS_MSG_MAX];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    emit(f, status, NULL, buf);
-}
-
-static void to_error(Fmu3 *f) {
-    if (f->state != S_FATAL) f->state = S_ERROR;
-}
-
-static fmi3Status reject(Fmu3 *f, const char *fmt, ...) {
-    char buf[HERS_MSG_MAX];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    va_end(ap);
-    emit(f, HS_ERROR, NULL, buf);
-    to_error(f);
-    return fmi3Error;
-}
+#define flog(f, ...) core_log(&(f)->core, __VA_ARGS__)
+#define reject(f, ...) ((fmi3Status)core_reject(&(f)->core, __VA_ARGS__))
+#define finish(f, r) ((fmi3Status)core_finish(&(f)->core, r))
 
 static Fmu3 *as_fmu(fmi3Instance instance) {
     Fmu3 *f = (Fmu3 *)instance;
     return (f != NULL && f->magic == FMU3_MAGIC) ? f : NULL;
 }
 
-static int allowed(Fmu3 *f, const char *fname, unsigned mask) {
-    if (f->state & mask) return 1;
-    if (f->state == S_FATAL)
-        flog(f, HS_ERROR, "%s is not allowed in state fatal (only fmi3FreeInstance is possible)", fname);
-    else
-        reject(f, "%s is not allowed in state %s", fname, state_name(f->state));
-    return 0;
-}
-
-#define ENTER(fname, mask)                     \
-    Fmu3 *f = as_fmu(instance);                \
-    if (f == NULL) return fmi3Error;           \
-    if (!allowed(f, fname, mask)) return fmi3Error; \
-    f->slave->worst = HS_OK
-
-/* the call's status: at least the worst the model logged during it (from fmi3Discard on) */
-static fmi3Status finish(Fmu3 *f, int r) {
-    if (f->slave->worst >= HS_DISCARD && f->slave->worst > r) r = f->slave->worst;
-    if (r == HS_ERROR) to_error(f);
-    if (r == HS_FATAL) f->state = S_FATAL;
-    return (fmi3Status)r;
-}
+#define ENTER_MASK(fname, mask)                                \
+    Fmu3 *f = as_fmu(instance);                                \
+    if (f == NULL) return fmi3Error;                           \
+    if (!core_allowed(&f->core, fname, mask)) return fmi3Error; \
+    f->core.worst = HS_OK
+#define ENTER(fn) ENTER_MASK("fmi3" #fn, M_##fn)
 
 /* ------------------------------------------------------------------------------ variables */
 static const char *const type_names[3] = {"Float64", "Int32", "Boolean"};
@@ -177,9 +141,17 @@ static fmi3Status unknown_vr(Fmu3 *f, const char *fname, int type, fmi3ValueRefe
     return reject(f, "%s: unknown value reference %u", fname, (unsigned)vr);
 }
 
-static fmi3Status check_refs(Fmu3 *f, const char *fname, int type, const fmi3ValueReference vr[], size_t nvr,
-                             const void *values, size_t nValues) {
-    size_t i;
+static const char *set_rule(unsigned state) {
+    return state == S_STEP ? "in step mode only inputs can be set"
+                           : "only parameters and inputs can be set before the step mode";
+}
+
+/* The arguments of a getter (set = 0) or setter (1): the first value reference that is no variable of
+ * the type is reported, else (a setter) the first variable that cannot be set or value that is not finite,
+ * in one pass. */
+static fmi3Status check_values(Fmu3 *f, const char *fname, int type, int set, const fmi3ValueReference vr[],
+                               size_t nvr, const void *values, size_t nValues) {
+    size_t i, bad = nvr;
     if (nvr > 0 && (vr == NULL || values == NULL))
         return reject(f, "%s: valueReferences or values is NULL but nValueReferences = %lu", fname, (unsigned long)nvr);
     if (nValues != nvr)
@@ -187,34 +159,30 @@ static fmi3Status check_refs(Fmu3 *f, const char *fname, int type, const fmi3Val
                       (unsigned long)nValues, (unsigned long)nvr);
     for (i = 0; i < nvr; i++) {
         const HersVar *v = slave_var(vr[i]);
-        if (type == HV_REAL && vr[i] == TIME_VR) continue;
-        if (v == NULL || v->type != type) return unknown_vr(f, fname, type, vr[i]);
+        if (v == NULL || v->type != type) {
+            if (type == HV_REAL && vr[i] == TIME_VR) {
+                if (set && bad == nvr) bad = i;
+                continue;
+            }
+            return unknown_vr(f, fname, type, vr[i]);
+        }
+        if (set && bad == nvr &&
+            (v->causality == HC_OUTPUT || (f->core.state == S_STEP && v->causality != HC_INPUT) ||
+             (type == HV_REAL && !isfinite(((const double *)values)[i]))))
+            bad = i;
     }
-    return fmi3OK;
-}
-
-static const char *set_rule(unsigned state) {
-    return state == S_STEP ? "in step mode only inputs can be set"
-                           : "only parameters and inputs can be set before the step mode";
-}
-
-static fmi3Status check_set(Fmu3 *f, const char *fname, int type, const fmi3ValueReference vr[], size_t nvr,
-                            const void *values, size_t nValues) {
-    size_t i;
-    fmi3Status r = check_refs(f, fname, type, vr, nvr, values, nValues);
-    if (r != fmi3OK) return r;
-    for (i = 0; i < nvr; i++) {
-        const HersVar *v = slave_var(vr[i]);
-        if (vr[i] == TIME_VR)
-            return reject(f, "%s: time (vr %u, causality=independent) cannot be set", fname, (unsigned)vr[i]);
-        if (v->causality == HC_OUTPUT || (f->state == S_STEP && v->causality != HC_INPUT))
+    if (bad == nvr) return fmi3OK;
+    {
+        const HersVar *v = slave_var(vr[bad]);
+        if (vr[bad] == TIME_VR)
+            return reject(f, "%s: time (vr %u, causality=independent) cannot be set", fname, (unsigned)vr[bad]);
+        if (v->causality == HC_OUTPUT || (f->core.state == S_STEP && v->causality != HC_INPUT))
             return reject(f, "%s: %s (vr %u, causality=%s) cannot be set in state %s: %s", fname, v->name,
-                          (unsigned)v->vr, causality_names[v->causality], state_name(f->state), set_rule(f->state));
-        if (type == HV_REAL && !isfinite(((const double *)values)[i]))
-            return reject(f, "%s: %s (vr %u) must be finite but was %g", fname, v->name, (unsigned)v->vr,
-                          ((const double *)values)[i]);
+                          (unsigned)v->vr, causality_names[v->causality], core_state_name(&f->core, f->core.state),
+                          set_rule(f->core.state));
+        return reject(f, "%s: %s (vr %u) must be finite but was %g", fname, v->name, (unsigned)v->vr,
+                      ((const double *)values)[bad]);
     }
-    return fmi3OK;
 }
 
 /* ------------------------------------------------------------------------------ life cycle */
@@ -222,13 +190,9 @@ FMI3_Export const char *fmi3GetVersion(void) { return fmi3Version; }
 
 FMI3_Export fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, size_t nCategories,
                                            const fmi3String categories[]) {
-    size_t i;
-    ENTER("fmi3SetDebugLogging", M_LIVE);
-    if (nCategories > 0 && categories == NULL)
-        return reject(f, "fmi3SetDebugLogging: categories is NULL but nCategories = %lu", (unsigned long)nCategories);
-    for (i = 0; i < nCategories; i++)
-        if (categories[i] == NULL) return reject(f, "fmi3SetDebugLogging: categories[%lu] is NULL", (unsigned long)i);
-    f->logging_on = loggingOn ? 1 : 0;
+    ENTER(SetDebugLogging);
+    if (core_check_categories(&f->core, "fmi3SetDebugLogging", nCategories, categories)) return fmi3Error;
+    f->core.logging_on = loggingOn ? 1 : 0;
     return fmi3OK;
 }
 
@@ -299,8 +263,7 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
     f->magic = FMU3_MAGIC;
     f->env = instanceEnvironment;
     f->log = logMessage;
-    f->logging_on = loggingOn ? 1 : 0;
-    f->state = S_INST;
+    core_init(&f->core, &FMI3, S_INST, loggingOn);
     f->slave = slave_new(instanceName, from_slave, f);
     if (f->slave == NULL) {
         free(f);
@@ -316,22 +279,11 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
     return f;
 }
 
-static void unlink_state(State3 *w) {
-    if (w->owner == NULL) return;
-    if (w->prev) w->prev->next = w->next;
-    else w->owner->states = w->next;
-    if (w->next) w->next->prev = w->prev;
-    w->owner = NULL, w->prev = w->next = NULL;
-}
-
-/* a state belongs to the instance that made it, or last overwrote it with fmi3GetFMUState or
- * fmi3DeserializeFMUState; fmi3FreeInstance frees those the host did not free */
-static void own_state(Fmu3 *f, State3 *w) {
-    unlink_state(w);
-    w->owner = f;
-    w->next = f->states;
-    if (f->states) f->states->prev = w;
-    f->states = w;
+static void free_left_over(FmuCore *core, FmuStateLink *link) {
+    State3 *w = (State3 *)link;
+    (void)core;
+    w->magic = 0;
+    free(w);
 }
 
 FMI3_Export void fmi3FreeInstance(fmi3Instance instance) {
@@ -339,12 +291,7 @@ FMI3_Export void fmi3FreeInstance(fmi3Instance instance) {
     if (f == NULL) return;
     /* FMI 3.0 section 2.3.1: frees all the memory the functions of the FMU allocated, the FMU states
      * the host did not free included */
-    while (f->states != NULL) {
-        State3 *w = f->states;
-        unlink_state(w);
-        w->magic = 0;
-        free(w);
-    }
+    core_free_states(&f->core, free_left_over);
     slave_free(f->slave);
     f->magic = 0;
     free(f);
@@ -353,41 +300,37 @@ FMI3_Export void fmi3FreeInstance(fmi3Instance instance) {
 FMI3_Export fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined,
                                                    fmi3Float64 tolerance, fmi3Float64 startTime,
                                                    fmi3Boolean stopTimeDefined, fmi3Float64 stopTime) {
-    ENTER("fmi3EnterInitializationMode", S_INST);
-    if (!isfinite(startTime))
-        return reject(f, "fmi3EnterInitializationMode: startTime must be finite but was %g", startTime);
-    if (toleranceDefined && !isfinite(tolerance))
-        return reject(f, "fmi3EnterInitializationMode: tolerance must be finite but was %g", tolerance);
-    if (stopTimeDefined && !(isfinite(stopTime) && stopTime >= startTime))
-        return reject(f, "fmi3EnterInitializationMode: stopTime must be finite and >= startTime = %g but was %g",
-                      startTime, stopTime);
+    ENTER(EnterInitializationMode);
+    if (core_check_experiment(&f->core, "fmi3EnterInitializationMode", toleranceDefined, tolerance, startTime,
+                              stopTimeDefined, stopTime))
+        return fmi3Error;
     slave_setup_experiment(f->slave, startTime);
-    f->stop_defined = stopTimeDefined ? 1 : 0;
-    f->stop_time = stopTime;
+    f->core.stop_defined = stopTimeDefined ? 1 : 0;
+    f->core.stop_time = stopTime;
     f->time = startTime;
-    f->state = S_INIT;
+    f->core.state = S_INIT;
     return fmi3OK;
 }
 
 FMI3_Export fmi3Status fmi3ExitInitializationMode(fmi3Instance instance) {
     int r;
-    ENTER("fmi3ExitInitializationMode", S_INIT);
+    ENTER(ExitInitializationMode);
     r = slave_exit_initialization(f->slave);
-    if (r == HS_OK) f->state = S_STEP;
+    if (r == HS_OK) f->core.state = S_STEP;
     return finish(f, r);
 }
 
 FMI3_Export fmi3Status fmi3Terminate(fmi3Instance instance) {
-    ENTER("fmi3Terminate", S_STEP);
-    f->state = S_TERM;
+    ENTER(Terminate);
+    f->core.state = S_TERM;
     return fmi3OK;
 }
 
 FMI3_Export fmi3Status fmi3Reset(fmi3Instance instance) {
-    ENTER("fmi3Reset", M_LIVE);
+    ENTER(Reset);
     slave_reset(f->slave);
-    f->state = S_INST;
-    f->stop_defined = 0;
+    f->core.state = S_INST;
+    f->core.stop_defined = 0;
     f->time = 0.0;
     return fmi3OK;
 }
@@ -397,8 +340,8 @@ FMI3_Export fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueRefe
                                       size_t nValueReferences, fmi3Float64 values[], size_t nValues) {
     size_t i;
     fmi3Status r;
-    ENTER("fmi3GetFloat64", M_GET);
-    r = check_refs(f, "fmi3GetFloat64", HV_REAL, valueReferences, nValueReferences, values, nValues);
+    ENTER(GetFloat64);
+    r = check_values(f, "fmi3GetFloat64", HV_REAL, 0, valueReferences, nValueReferences, values, nValues);
     if (r != fmi3OK) return r;
     for (i = 0; i < nValueReferences; i++)
         values[i] = valueReferences[i] == TIME_VR ? f->time : slave_get_real(f->slave, valueReferences[i]);
@@ -409,8 +352,8 @@ FMI3_Export fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueRefere
                                     size_t nValueReferences, fmi3Int32 values[], size_t nValues) {
     size_t i;
     fmi3Status r;
-    ENTER("fmi3GetInt32", M_GET);
-    r = check_refs(f, "fmi3GetInt32", HV_INTEGER, valueReferences, nValueReferences, values, nValues);
+    ENTER(GetInt32);
+    r = check_values(f, "fmi3GetInt32", HV_INTEGER, 0, valueReferences, nValueReferences, values, nValues);
     if (r != fmi3OK) return r;
     for (i = 0; i < nValueReferences; i++) values[i] = slave_get_int(f->slave, valueReferences[i]);
     return fmi3OK;
@@ -420,8 +363,8 @@ FMI3_Export fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueRefe
                                       size_t nValueReferences, fmi3Boolean values[], size_t nValues) {
     size_t i;
     fmi3Status r;
-    ENTER("fmi3GetBoolean", M_GET);
-    r = check_refs(f, "fmi3GetBoolean", HV_BOOLEAN, valueReferences, nValueReferences, values, nValues);
+    ENTER(GetBoolean);
+    r = check_values(f, "fmi3GetBoolean", HV_BOOLEAN, 0, valueReferences, nValueReferences, values, nValues);
     if (r != fmi3OK) return r;
     for (i = 0; i < nValueReferences; i++) values[i] = slave_get_int(f->slave, valueReferences[i]) != 0;
     return fmi3OK;
@@ -431,8 +374,8 @@ FMI3_Export fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueRefe
                                       size_t nValueReferences, const fmi3Float64 values[], size_t nValues) {
     size_t i;
     fmi3Status r;
-    ENTER("fmi3SetFloat64", M_SET);
-    r = check_set(f, "fmi3SetFloat64", HV_REAL, valueReferences, nValueReferences, values, nValues);
+    ENTER(SetFloat64);
+    r = check_values(f, "fmi3SetFloat64", HV_REAL, 1, valueReferences, nValueReferences, values, nValues);
     if (r != fmi3OK) return r;
     for (i = 0; i < nValueReferences; i++) slave_set_real(f->slave, valueReferences[i], values[i]);
     return finish(f, HS_OK);
@@ -442,8 +385,8 @@ FMI3_Export fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueRefere
                                     size_t nValueReferences, const fmi3Int32 values[], size_t nValues) {
     size_t i;
     fmi3Status r;
-    ENTER("fmi3SetInt32", M_SET);
-    r = check_set(f, "fmi3SetInt32", HV_INTEGER, valueReferences, nValueReferences, values, nValues);
+    ENTER(SetInt32);
+    r = check_values(f, "fmi3SetInt32", HV_INTEGER, 1, valueReferences, nValueReferences, values, nValues);
     if (r != fmi3OK) return r;
     for (i = 0; i < nValueReferences; i++) slave_set_integer(f->slave, valueReferences[i], values[i]);
     return finish(f, HS_OK);
@@ -453,8 +396,8 @@ FMI3_Export fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueRefe
                                       size_t nValueReferences, const fmi3Boolean values[], size_t nValues) {
     size_t i;
     fmi3Status r;
-    ENTER("fmi3SetBoolean", M_SET);
-    r = check_set(f, "fmi3SetBoolean", HV_BOOLEAN, valueReferences, nValueReferences, values, nValues);
+    ENTER(SetBoolean);
+    r = check_values(f, "fmi3SetBoolean", HV_BOOLEAN, 1, valueReferences, nValueReferences, values, nValues);
     if (r != fmi3OK) return r;
     for (i = 0; i < nValueReferences; i++) slave_set_boolean(f->slave, valueReferences[i], values[i] ? 1 : 0);
     return finish(f, HS_OK);
@@ -464,7 +407,7 @@ FMI3_Export fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueRefe
 #define NO_VARIABLES_OF(Fn, VT, CONST)                                                                     \
     FMI3_Export fmi3Status fmi3##Fn(fmi3Instance instance, const fmi3ValueReference valueReferences[],     \
                                     size_t nValueReferences, CONST VT values[], size_t nValues) {          \
-        ENTER("fmi3" #Fn, #Fn[0] == 'G' ? M_GET : M_SET);                                                  \
+        ENTER_MASK("fmi3" #Fn, #Fn[0] == 'G' ? M_GET : M_SET);                                                  \
         (void)values;                                                                                       \
         (void)nValues;                                                                                      \
         if (nValueReferences == 0) return fmi3OK;                                                           \
@@ -493,7 +436,7 @@ NO_VARIABLES_OF(SetString, fmi3String, const)
 FMI3_Export fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                                      size_t nValueReferences, size_t valueSizes[], fmi3Binary values[],
                                      size_t nValues) {
-    ENTER("fmi3GetBinary", M_GET);
+    ENTER_MASK("fmi3GetBinary", M_GET);
     (void)valueSizes, (void)values, (void)nValues;
     if (nValueReferences == 0) return fmi3OK;
     if (valueReferences == NULL) return reject(f, "fmi3GetBinary: valueReferences is NULL");
@@ -503,7 +446,7 @@ FMI3_Export fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueRefer
 FMI3_Export fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference valueReferences[],
                                      size_t nValueReferences, const size_t valueSizes[], const fmi3Binary values[],
                                      size_t nValues) {
-    ENTER("fmi3SetBinary", M_SET);
+    ENTER_MASK("fmi3SetBinary", M_SET);
     (void)valueSizes, (void)values, (void)nValues;
     if (nValueReferences == 0) return fmi3OK;
     if (valueReferences == NULL) return reject(f, "fmi3SetBinary: valueReferences is NULL");
@@ -584,7 +527,7 @@ FMI3_Export fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const
                                                     size_t nUnknowns, const fmi3ValueReference knowns[],
                                                     size_t nKnowns, const fmi3Float64 seed[], size_t nSeed,
                                                     fmi3Float64 sensitivity[], size_t nSensitivity) {
-    ENTER("fmi3GetDirectionalDerivative", M_GET);
+    ENTER(GetDirectionalDerivative);
 #ifdef MODEL_DIRECTIONAL_DERIVATIVES
     {
         size_t i, j;
@@ -628,9 +571,8 @@ FMI3_Export fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentComm
                                   fmi3Boolean *eventHandlingNeeded, fmi3Boolean *terminateSimulation,
                                   fmi3Boolean *earlyReturn, fmi3Float64 *lastSuccessfulTime) {
     double t = currentCommunicationPoint, h = communicationStepSize;
-    double tol;
     int ok;
-    ENTER("fmi3DoStep", S_STEP);
+    ENTER(DoStep);
     (void)noSetFMUStatePriorToCurrentPoint;
     if (eventHandlingNeeded == NULL || terminateSimulation == NULL || earlyReturn == NULL || lastSuccessfulTime == NULL)
         return reject(f, "fmi3DoStep: an output argument is NULL");
@@ -638,13 +580,7 @@ FMI3_Export fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentComm
     *terminateSimulation = fmi3False;
     *earlyReturn = fmi3False;
     *lastSuccessfulTime = t;
-    if (!isfinite(t)) return reject(f, "fmi3DoStep: currentCommunicationPoint must be finite but was %g", t);
-    if (!isfinite(h)) return reject(f, "fmi3DoStep: communicationStepSize must be finite but was %g", h);
-    if (!(h > 0.0)) return reject(f, "fmi3DoStep: communicationStepSize must be > 0 but was %g", h);
-    tol = 1e-9 * (f->stop_time > 1.0 ? f->stop_time : (f->stop_time < -1.0 ? -f->stop_time : 1.0));
-    if (f->stop_defined && t + h > f->stop_time + tol)
-        return reject(f, "fmi3DoStep: currentCommunicationPoint + communicationStepSize = %.17g is past stopTime = "
-                         "%.17g (fmi3EnterInitializationMode)", t + h, f->stop_time);
+    if (core_check_step(&f->core, "fmi3DoStep", t, h, "fmi3EnterInitializationMode")) return fmi3Error;
     ok = slave_do_step(f->slave, t, h);
     if (ok) {
         f->time = t + h;
@@ -662,7 +598,7 @@ static State3 *as_state(fmi3FMUState s) {
 
 FMI3_Export fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
     State3 *w;
-    ENTER("fmi3GetFMUState", M_LIVE);
+    ENTER(GetFMUState);
     if (FMUState == NULL) return reject(f, "fmi3GetFMUState: FMUState is NULL");
     w = (State3 *)*FMUState;
     if (w != NULL && as_state(w) == NULL)
@@ -671,9 +607,9 @@ FMI3_Export fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUS
         w = (State3 *)calloc(1, sizeof *w);
         if (w == NULL) return reject(f, "fmi3GetFMUState: out of memory");
     }
-    own_state(f, w);
+    core_own_state(&f->core, &w->link);
     w->magic = STATE3_MAGIC;
-    w->state = f->state;
+    w->state = f->core.state;
     w->time = f->time;
     slave_snapshot(f->slave, &w->snap);
     *FMUState = w;
@@ -683,12 +619,12 @@ FMI3_Export fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUS
 FMI3_Export fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState) {
     State3 *w;
     int r;
-    ENTER("fmi3SetFMUState", M_LIVE);
+    ENTER(SetFMUState);
     w = as_state(FMUState);
     if (w == NULL) return reject(f, "fmi3SetFMUState: FMUState is not a valid state of this FMU");
     r = slave_restore(f->slave, &w->snap, "fmi3SetFMUState");
     if (r == HS_OK) {
-        f->state = w->state;
+        f->core.state = w->state;
         f->time = w->time;
     }
     return finish(f, r);
@@ -702,7 +638,7 @@ FMI3_Export fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMU
     if (*FMUState == NULL) return fmi3OK;
     w = as_state(*FMUState);
     if (w == NULL) return reject(f, "fmi3FreeFMUState: *FMUState is not a state of this FMU");
-    unlink_state(w);
+    core_unlink_state(&w->link);
     w->magic = 0;
     free(w);
     *FMUState = NULL;
@@ -710,17 +646,10 @@ FMI3_Export fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMU
 }
 
 #define SER_HEADER 16 /* magic, FMI state, time */
-#define SER_TRAILER 8 /* hash of the instantiation token, CRC-32 */
-
-static void put_be32(unsigned char *p, uint32_t v) {
-    p[0] = (unsigned char)(v >> 24), p[1] = (unsigned char)(v >> 16), p[2] = (unsigned char)(v >> 8), p[3] = (unsigned char)v;
-}
-static uint32_t get_be32(const unsigned char *p) {
-    return ((uint32_t)p[0] << 24) | ((uint32_t)p[1] << 16) | ((uint32_t)p[2] << 8) | (uint32_t)p[3];
-}
+#define SER_TRAILER CORE_SER_TRAILER
 
 FMI3_Export fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size) {
-    ENTER("fmi3SerializedFMUStateSize", M_LIVE);
+    ENTER(SerializedFMUStateSize);
     if (size == NULL) return reject(f, "fmi3SerializedFMUStateSize: size is NULL");
     if (as_state(FMUState) == NULL) return reject(f, "fmi3SerializedFMUStateSize: FMUState is not a state of this FMU");
     *size = SER_HEADER + slave_serialized_size() + SER_TRAILER;
@@ -732,19 +661,17 @@ FMI3_Export fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState
     State3 *w;
     unsigned char *out = (unsigned char *)serializedState;
     size_t need = SER_HEADER + slave_serialized_size() + SER_TRAILER;
-    ENTER("fmi3SerializeFMUState", M_LIVE);
+    ENTER(SerializeFMUState);
     w = as_state(FMUState);
     if (w == NULL) return reject(f, "fmi3SerializeFMUState: FMUState is not a state of this FMU");
     if (out == NULL) return reject(f, "fmi3SerializeFMUState: serializedState is NULL");
     if (size != need)
         return reject(f, "fmi3SerializeFMUState: size %lu is not fmi3SerializedFMUStateSize = %lu", (unsigned long)size,
                       (unsigned long)need);
-    put_be32(out, STATE3_MAGIC);
-    put_be32(out + 4, w->state);
+    core_seal_header(out, STATE3_MAGIC, w->state);
     memcpy(out + 8, &w->time, sizeof w->time);
     slave_serialize(&w->snap, out + SER_HEADER);
-    put_be32(out + size - SER_TRAILER, hers_fnv1a(MODEL_GUID));
-    put_be32(out + size - 4, hers_crc32(out, size - 4));
+    core_seal(out, size, MODEL_GUID);
     return fmi3OK;
 }
 
@@ -752,21 +679,14 @@ FMI3_Export fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3
                                                fmi3FMUState *FMUState) {
     State3 *w;
     const unsigned char *in = (const unsigned char *)serializedState;
-    uint32_t st;
+    unsigned st;
     double t;
-    ENTER("fmi3DeserializeFMUState", M_LIVE);
+    ENTER(DeserializeFMUState);
     if (in == NULL) return reject(f, "fmi3DeserializeFMUState: serializedState is NULL");
     if (FMUState == NULL) return reject(f, "fmi3DeserializeFMUState: FMUState is NULL");
-    if (size < SER_HEADER + SER_TRAILER || get_be32(in) != STATE3_MAGIC)
-        return reject(f, "fmi3DeserializeFMUState: not a serialized state of this FMU (bad header)");
-    if (get_be32(in + size - SER_TRAILER) != hers_fnv1a(MODEL_GUID))
-        return reject(f, "fmi3DeserializeFMUState: the serialized state belongs to another FMU (instantiationToken "
-                         "differs from %s) or is truncated", MODEL_GUID);
-    if (get_be32(in + size - 4) != hers_crc32(in, size - 4))
-        return reject(f, "fmi3DeserializeFMUState: the serialized state is corrupted (CRC-32 mismatch)");
-    st = get_be32(in + 4);
-    if (st == 0 || (st & (st - 1)) != 0 || !(st & M_LIVE))
-        return reject(f, "fmi3DeserializeFMUState: invalid FMI state %u in serialized state", (unsigned)st);
+    if (core_open(&f->core, "fmi3DeserializeFMUState", in, size, SER_HEADER, STATE3_MAGIC, MODEL_GUID,
+                  "instantiationToken", M_LIVE, &st))
+        return fmi3Error;
     memcpy(&t, in + 8, sizeof t);
     if (!isfinite(t))
         return reject(f, "fmi3DeserializeFMUState: the serialized state holds the time %g (it must be finite)", t);
@@ -777,7 +697,7 @@ FMI3_Export fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3
         w = (State3 *)calloc(1, sizeof *w);
         if (w == NULL) return reject(f, "fmi3DeserializeFMUState: out of memory");
     }
-    own_state(f, w);
+    core_own_state(&f->core, &w->link);
     w->magic = STATE3_MAGIC;
     w->state = st;
     w->time = t;

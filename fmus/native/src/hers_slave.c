@@ -9,11 +9,6 @@
 #include <string.h>
 
 /* ------------------------------------------------------------------------------ variables */
-const HersVar *slave_var(uint32_t vr) {
-    /* pythonfmu numbers the variables 0..n-1 in declaration order */
-    return vr < MODEL_N_VARIABLES ? &MODEL_VARIABLES[vr] : NULL;
-}
-
 static double *real_at(ModelVariables *v, const HersVar *var) {
     return (double *)(void *)((char *)v + var->offset);
 }
@@ -266,48 +261,43 @@ int slave_do_step(Slave *S, double t, double h) {
 }
 
 /* ------------------------------------------------------------------------------ get / set */
-void slave_set_real(Slave *S, uint32_t vr, double x) {
-    const HersVar *v = slave_var(vr);
+/* HersSlave.check passes (slave_check_real would give no message): the setters' fast path */
+static int real_ok(const HersVar *v, double x) {
+    return isfinite(x) && !(v->positive && !(x > 0.0)) && !((v->has_lo && x < v->lo) || (v->has_hi && x > v->hi));
+}
+
+/* the message of a refused value, logged (the buffer is only on the stack when a value is refused) */
+static void refuse(Slave *S, const HersVar *v, double x, long long ix) {
     char buf[HERS_MSG_MAX];
     PyStr m;
-    if (v == NULL || v->type != HV_REAL) return;
-    if (v->causality == HC_OUTPUT) { /* pythonfmu's plain setattr, used by state restore only */
-        *real_at(&S->s.v, v) = x;
-        return;
-    }
     ps_init(&m, buf, sizeof buf);
-    if (slave_check_real(v, x, &m))
-        slave_log(S, HS_ERROR, buf);
-    else
-        *real_at(&S->s.v, v) = x;
+    if (v->type == HV_REAL) slave_check_real(v, x, &m);
+    else slave_check_integer(v, ix, &m);
+    slave_log(S, HS_ERROR, buf);
+}
+
+void slave_set_real(Slave *S, uint32_t vr, double x) {
+    const HersVar *v = slave_var(vr);
+    if (v == NULL || v->type != HV_REAL) return;
+    /* an output: pythonfmu's plain setattr, used by state restore only */
+    if (v->causality == HC_OUTPUT || real_ok(v, x)) *real_at(&S->s.v, v) = x;
+    else refuse(S, v, x, 0);
 }
 
 void slave_set_integer(Slave *S, uint32_t vr, int32_t x) {
     const HersVar *v = slave_var(vr);
-    char buf[HERS_MSG_MAX];
+    char scratch[8];
     PyStr m;
     if (v == NULL || v->type != HV_INTEGER) return;
-    ps_init(&m, buf, sizeof buf);
-    if (v->causality != HC_OUTPUT && slave_check_integer(v, x, &m))
-        slave_log(S, HS_ERROR, buf);
-    else
-        *int_at(&S->s.v, v) = x;
+    ps_init(&m, scratch, sizeof scratch);
+    if (v->causality != HC_OUTPUT && slave_check_integer(v, x, &m)) refuse(S, v, 0.0, x);
+    else *int_at(&S->s.v, v) = x;
 }
 
 void slave_set_boolean(Slave *S, uint32_t vr, int32_t x) {
     const HersVar *v = slave_var(vr);
     if (v == NULL || v->type != HV_BOOLEAN) return;
     *int_at(&S->s.v, v) = x != 0; /* pythonfmu: PyBool_FromLong */
-}
-
-double slave_get_real(const Slave *S, uint32_t vr) {
-    const HersVar *v = slave_var(vr);
-    return (v != NULL && v->type == HV_REAL) ? *creal_at(&S->s.v, v) : 0.0;
-}
-
-int32_t slave_get_int(const Slave *S, uint32_t vr) {
-    const HersVar *v = slave_var(vr);
-    return (v != NULL && v->type != HV_REAL) ? *cint_at(&S->s.v, v) : 0;
 }
 
 /* ------------------------------------------------------------------------------ FMU state */
@@ -446,25 +436,4 @@ void slave_deserialize(const unsigned char *bytes, size_t size, SlaveSnapshot *o
         return;
     }
     memcpy(&out->st, bytes + SER_PREFIX, sizeof out->st);
-}
-
-uint32_t hers_crc32(const unsigned char *data, size_t n) {
-    uint32_t crc = 0xFFFFFFFFu;
-    size_t i;
-    int k;
-    for (i = 0; i < n; i++) {
-        crc ^= data[i];
-        for (k = 0; k < 8; k++) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    return crc ^ 0xFFFFFFFFu;
-}
-
-uint32_t hers_fnv1a(const char *text) {
-    const unsigned char *p = (const unsigned char *)text;
-    uint32_t h = 2166136261u;
-    while (*p) {
-        h ^= *p++;
-        h *= 16777619u;
-    }
-    return h;
 }

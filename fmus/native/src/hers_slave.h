@@ -9,8 +9,8 @@
  * doStep (exceptions and non-finite outputs discard the step and keep the last good outputs), and the
  * FMU state, which is a plain struct (get/set state is a copy).
  *
- * The FMI 2.0 layer (fmi2_inner.c behind the guard) and the FMI 3.0 layer (fmi3_api.c) call these
- * functions; neither knows the model.
+ * The FMI 2.0 backend (fmi2_native.c under the guard's shell) and the FMI 3.0 shell (fmi3_api.c) call
+ * these functions; neither knows the model.
  */
 #ifndef HERS_SLAVE_H
 #define HERS_SLAVE_H
@@ -86,7 +86,10 @@ int slave_exit_initialization(Slave *S);
 /* returns 1 (step done) or 0 (refused or discarded, logged; outputs of the last good point kept) */
 int slave_do_step(Slave *S, double t, double h);
 
-const HersVar *slave_var(uint32_t vr);
+/* pythonfmu numbers the variables 0..n-1 in declaration order: the table is direct */
+static inline const HersVar *slave_var(uint32_t vr) {
+    return vr < MODEL_N_VARIABLES ? &MODEL_VARIABLES[vr] : NULL;
+}
 /* HersSlave.check: 0 if allowed, else 1 with the message in msg */
 int slave_check_real(const HersVar *v, double x, PyStr *msg);
 int slave_check_integer(const HersVar *v, long long x, PyStr *msg);
@@ -99,8 +102,15 @@ int slave_check_fields(const Slave *S, const uint32_t *vrs, int n, PyErr *e);
 void slave_set_real(Slave *S, uint32_t vr, double x);
 void slave_set_integer(Slave *S, uint32_t vr, int32_t x);
 void slave_set_boolean(Slave *S, uint32_t vr, int32_t x);
-double slave_get_real(const Slave *S, uint32_t vr);
-int32_t slave_get_int(const Slave *S, uint32_t vr); /* Integer or Boolean */
+static inline double slave_get_real(const Slave *S, uint32_t vr) {
+    const HersVar *v = slave_var(vr);
+    return (v != NULL && v->type == HV_REAL) ? *(const double *)(const void *)((const char *)&S->s.v + v->offset) : 0.0;
+}
+/* Integer or Boolean */
+static inline int32_t slave_get_int(const Slave *S, uint32_t vr) {
+    const HersVar *v = slave_var(vr);
+    return (v != NULL && v->type != HV_REAL) ? *(const int32_t *)(const void *)((const char *)&S->s.v + v->offset) : 0;
+}
 
 void slave_log(Slave *S, int status, const char *message);
 /* "<instance>: " + text, logged */
@@ -115,9 +125,5 @@ size_t slave_serialized_size(void);
 void slave_serialize(const SlaveSnapshot *snap, unsigned char *out);
 /* never fails: bytes that are no state of this model give a snapshot that slave_restore refuses */
 void slave_deserialize(const unsigned char *bytes, size_t size, SlaveSnapshot *out);
-
-/* CRC-32 (IEEE 802.3, as zlib) and FNV-1a, for the FMI layers' serialized-state envelopes */
-uint32_t hers_crc32(const unsigned char *data, size_t n);
-uint32_t hers_fnv1a(const char *text);
 
 #endif
