@@ -1,98 +1,9 @@
 /*
  * fmi2guard.c - the FMI 2.0 co-simulation shell over the core (fmus/native/src/fmu_core.c) and a backend:
- * pythonfmu 0.7's library in a guarded pythonfmu FMU (fmi2_pythonfmu.c, built by fmus/guard/guard.py into
- * binaries/linux64/<id>.so) or the C model of a native FMU (fmus/native/src/fmi2_native.c).  The same
- * rules, checks and messages in front of both.  The per-FMU tables (value references, causality,
- * variability, initial, names, capability flags, GUID) come from the generated header GUARD_TABLES_HEADER
- * (default "guard_tables.h"), written from modelDescription.xml by guard.py; a value reference is found
- * in its type's direct table (guard_slot) with one range check.
- *
- * What the guard adds on top of the backend:
- *  - an FMI 2.0 CS state machine (table below); calls not allowed in the current state, unknown value
- *    references, wrong-type value references, non-settable variables, NULL arrays, non-finite Reals,
- *    non-positive / non-finite step sizes are rejected with fmi2Error and a logged message, without
- *    reaching Python;
- *  - status mapping: result = max(inner status, worst status logged by the inner during the call) if
- *    the logged status is >= fmi2Discard, so Python code can make a call fail with
- *    self.log(msg, Fmi2Status.error) (or .discard in do_step).  fmi2Discard is only legal for the
- *    setters, fmi2DoStep and fmi2GetXXXStatus; anywhere else it is promoted to fmi2Error;
- *  - after fmi2Fatal nothing reaches the inner library, fmi2FreeInstance included: pythonfmu releases its
- *    Python object on every Python exception, and its fmi2FreeInstance would release it a second time
- *    (a later garbage collection in the host segfaults); the guard frees only its own part and leaks
- *    the inner instance;
- *  - logging: the inner is always instantiated with loggingOn = fmi2True (pythonfmu drops *all*
- *    messages, errors included, when loggingOn = fmi2False) and fmi2SetDebugLogging is not forwarded;
- *    the guard filters instead: messages with status >= fmi2Warning are always forwarded to the host,
- *    fmi2OK messages only if the host enabled logging (and the category, if categories were given).
- *    pythonfmu passes its message text as the logger's *format* argument with no variadic arguments
- *    (measured: disassembly of PyLogger::log / Fmi2Logger::debugLog, and a Python message containing
- *    "%s" segfaults fmpy's formatting logger proxy), so the guard treats the inner's message as
- *    literal text and forwards it to the host as the format argument with every '%' doubled and no
- *    variadic arguments, so hosts need no varargs formatting (fmpy's addLoggerProxy keeps ONE
- *    process-global Python callback, which dangles once that callback is freed: a heap corruption
- *    measured at exit when several hosts registered it).
- *    A NULL category from the inner (pythonfmu does that for its own C++ messages) is replaced by a
- *    category from modelDescription.xml.
- *  - FMU states are wrapped: the wrapper remembers the FMI state in which it was taken, so
- *    fmi2SetFMUstate also restores the state-machine state (e.g. error -> stepComplete).  Serialized
- *    states get an 8-byte header (magic "HGS1" + FMI state) in front of pythonfmu's bytes and an 8-byte
- *    trailer behind them (FNV-1a hash of the GUID + CRC-32 of everything before it, both big-endian):
- *    fmi2DeSerializeFMUstate refuses a truncated or corrupted state, or one of another FMU, with
- *    fmi2Error before pythonfmu sees it (pythonfmu answers bytes it cannot parse with fmi2Fatal, after
- *    which a later garbage collection in the host can segfault - measured);
- *  - stopTime (FMI 2.0 section 2.1.6): after fmi2SetupExperiment with stopTimeDefined, a doStep that
- *    would end past stopTime (by more than 1e-9 relative, for hosts that sum the step sizes) returns
- *    fmi2Error; fmi2Reset forgets the stop time;
- *  - what pythonfmu crashes on is refused: strings and an instanceName that are not UTF-8, a NULL
- *    fmuResourceLocation or one without pythonfmu's slavemodule.txt, a serialization buffer of another
- *    size than fmi2SerializedFMUstateSize gave (pythonfmu copies `size` bytes whatever its state's length);
- *  - each FMU state is on its instance's list; fmi2FreeInstance frees those the host did not free.
- *  Each of these rules came from fuzz/ (the C host under the sanitizers; docs/robustness.md, D11-D21).
- *
- * ---------------------------------------------------------------------------------------------------
- * Implemented state table (FMI 2.0.x, section 4.2.4 "state machine of calling sequence from master to
- * slave"; x = allowed).  Columns: Inst = instantiated, Init = initializationMode, SC = stepComplete,
- * SiP = stepInProgress (never reached: pythonfmu is synchronous), SF = stepFailed (doStep returned
- * fmi2Discard), SCa = stepCanceled (never reached), Term = terminated, Err = error, Fat = fatal.
- *
- *   function                         Inst Init SC  SiP SF  SCa Term Err Fat
- *   fmi2GetTypesPlatform/GetVersion   x    x   x   x   x   x   x    x   x   (no instance needed)
- *   fmi2SetDebugLogging               x    x   x   x   x   x   x    x   -
- *   fmi2FreeInstance                  x    x   x   -   x   x   x    x   x*  (*guard extension)
- *   fmi2SetupExperiment               x    -   -   -   -   -   -    -   -
- *   fmi2EnterInitializationMode       x    -   -   -   -   -   -    -   -
- *   fmi2ExitInitializationMode        -    x   -   -   -   -   -    -   -
- *   fmi2Terminate                     -    -   x   -   x   -   -    -   -
- *   fmi2Reset                         x    x   x   -   x   x   x    x   -
- *   fmi2GetReal/Integer/Boolean/String -   x   x   -   x   x   x    x   -
- *   fmi2SetReal/Integer/Boolean/String x   x   x   -   -   -   -    -   -   (per variable, see below)
- *   fmi2Get/Set/FreeFMUstate,
- *   fmi2SerializedFMUstateSize,
- *   fmi2(De)SerializeFMUstate         x    x   x   -   x   x   x    x   -   (+ canGetAndSetFMUstate /
- *                                                                             canSerializeFMUstate)
- *   fmi2GetDirectionalDerivative      -    x   x   -   x   x   x    x   -   (+ providesDirectionalDerivative)
- *   fmi2SetRealInputDerivatives       x    x   x   -   -   -   -    -   -   (+ canInterpolateInputs)
- *   fmi2GetRealOutputDerivatives      -    -   x   -   x   x   x    x   -   (+ maxOutputDerivativeOrder)
- *   fmi2DoStep                        -    -   x   -   -   -   -    -   -
- *   fmi2CancelStep                    -    -   -   x   -   -   -    -   -
- *   fmi2GetStatus/Real/Integer/
- *        Boolean/StringStatus         -    -   x   x   x   -   x    -   -
- *
- * Per-variable rule for fmi2SetXXX (footnotes of the same table; constants are never settable):
- *   instantiated:        variability != constant and initial in {exact, approx}, or causality = input
- *   initializationMode:  variability != constant and initial = exact, or causality = input
- *   stepComplete:        causality = input, or causality = parameter and variability = tunable
- * (initial defaults from causality/variability as in FMI 2.0 section 2.2.7 when the attribute is absent;
- * inputs are accepted in instantiated as fmpy and FMI 3.0 do.)
- *
- * Transitions: Instantiate -> Inst; EnterInit ok -> Init; ExitInit ok -> SC; DoStep ok/warning -> SC,
- * discard -> SF; Terminate ok -> Term; Reset ok -> Inst; SetFMUstate ok -> state stored in the FMU
- * state; every fmi2Error returned (inner or guard rejection) -> Err; every fmi2Fatal -> Fat.  In Err and
- * Fat a rejected call leaves the state unchanged (Fat is never left).
- * fmi2GetStatus, fmi2GetIntegerStatus, fmi2GetStringStatus, and fmi2GetReal/BooleanStatus with a kind
- * other than fmi2LastSuccessfulTime / fmi2Terminated answer fmi2Discard in the guard ("slave is not able
- * to return the required status information"): there is never an asynchronous step in progress.
- * ---------------------------------------------------------------------------------------------------
+ * pythonfmu 0.7's library (fmi2_pythonfmu.c) or the C model of a native FMU (fmus/native/src/fmi2_native.c),
+ * with the same rules, checks and messages in front of both.  The per-FMU tables come from the header
+ * GUARD_TABLES_HEADER that guard.py writes from modelDescription.xml.  The rules, the state table and why
+ * each exists (most came from the fuzz hosts under the sanitizers): fmus/guard/README.md.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -135,15 +46,8 @@ static const char *const variability_names[5] = {"constant", "fixed", "tunable",
 
 /* ------------------------------------------------------------------ instance */
 enum {
-    S_INSTANTIATED = 1 << 0,
-    S_INIT = 1 << 1,
-    S_STEP_COMPLETE = 1 << 2,
-    S_STEP_IN_PROGRESS = 1 << 3,
-    S_STEP_FAILED = 1 << 4,
-    S_STEP_CANCELED = 1 << 5,
-    S_TERMINATED = 1 << 6,
-    S_ERROR = 1 << 7,
-    S_FATAL = 1 << 8
+    S_INSTANTIATED = 1 << 0, S_INIT = 1 << 1, S_STEP_COMPLETE = 1 << 2, S_STEP_IN_PROGRESS = 1 << 3,
+    S_STEP_FAILED = 1 << 4, S_STEP_CANCELED = 1 << 5, S_TERMINATED = 1 << 6, S_ERROR = 1 << 7, S_FATAL = 1 << 8
 };
 static const char *const state_names[9] = {"instantiated", "initializationMode", "stepComplete", "stepInProgress",
                                            "stepFailed", "stepCanceled", "terminated", "error", "fatal"};
@@ -587,70 +491,36 @@ FMI2_Export fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranc
     return r;
 }
 
-FMI2_Export fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
-    fmi2Status r;
-    ENTER(EnterInitializationMode);
-    BEGIN_INNER(g);
-    r = finish(g, "fmi2EnterInitializationMode", g_api.EnterInitializationMode(g->inner), 0);
-    if (r <= fmi2Warning) g->core.state = S_INIT;
-    return r;
-}
-
-FMI2_Export fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
-    fmi2Status r;
-    ENTER(ExitInitializationMode);
-    BEGIN_INNER(g);
-    r = finish(g, "fmi2ExitInitializationMode", g_api.ExitInitializationMode(g->inner), 0);
-    if (r <= fmi2Warning) g->core.state = S_STEP_COMPLETE;
-    return r;
-}
-
-FMI2_Export fmi2Status fmi2Terminate(fmi2Component c) {
-    fmi2Status r;
-    ENTER(Terminate);
-    BEGIN_INNER(g);
-    r = finish(g, "fmi2Terminate", g_api.Terminate(g->inner), 0);
-    if (r <= fmi2Warning) g->core.state = S_TERMINATED;
-    return r;
-}
-
-FMI2_Export fmi2Status fmi2Reset(fmi2Component c) {
-    fmi2Status r;
-    ENTER(Reset);
-    BEGIN_INNER(g);
-    r = finish(g, "fmi2Reset", g_api.Reset(g->inner), 0);
-    if (r <= fmi2Warning) {
-        g->core.state = S_INSTANTIATED;
-        g->core.stop_defined = 0;
+/* a call that moves the instance to state `to` when the backend accepts it (then `also` runs) */
+#define TRANSITION(Fn, to, also)                                                                   \
+    FMI2_Export fmi2Status fmi2##Fn(fmi2Component c) {                                             \
+        fmi2Status r;                                                                              \
+        ENTER(Fn);                                                                                 \
+        BEGIN_INNER(g);                                                                            \
+        r = finish(g, "fmi2" #Fn, g_api.Fn(g->inner), 0);                                          \
+        if (r <= fmi2Warning) g->core.state = (to), also;                                          \
+        return r;                                                                                  \
     }
-    return r;
-}
+TRANSITION(EnterInitializationMode, S_INIT, (void)0)
+TRANSITION(ExitInitializationMode, S_STEP_COMPLETE, (void)0)
+TRANSITION(Terminate, S_TERMINATED, (void)0)
+TRANSITION(Reset, S_INSTANTIATED, g->core.stop_defined = 0) /* fmi2Reset forgets the stop time */
 
 /* ------------------------------------------------------------------ getters and setters */
-#define GETTER(Fn, T, VT)                                                                          \
-    FMI2_Export fmi2Status fmi2Get##Fn(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, \
-                                       VT value[]) {                                               \
-        fmi2Status chk;                                                                            \
-        ENTER(Get##Fn);                                                                     \
-        if (nvr == 0) return fmi2OK;                                                               \
-        chk = check_get(g, "fmi2Get" #Fn, T, vr, nvr, value);                                      \
-        if (chk != fmi2OK) return chk;                                                             \
-        BEGIN_INNER(g);                                                                            \
-        return finish(g, "fmi2Get" #Fn, g_api.Get##Fn(g->inner, vr, nvr, value), 0);              \
+/* Dir Get or Set; a setter may return fmi2Discard */
+#define ACCESSOR(Dir, Fn, T, VT, CONST, check, discard_ok)                                              \
+    FMI2_Export fmi2Status fmi2##Dir##Fn(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,   \
+                                         CONST VT value[]) {                                           \
+        fmi2Status chk;                                                                                \
+        ENTER(Dir##Fn);                                                                                \
+        if (nvr == 0) return fmi2OK;                                                                   \
+        chk = check(g, "fmi2" #Dir #Fn, T, vr, nvr, value);                                            \
+        if (chk != fmi2OK) return chk;                                                                 \
+        BEGIN_INNER(g);                                                                                \
+        return finish(g, "fmi2" #Dir #Fn, g_api.Dir##Fn(g->inner, vr, nvr, value), discard_ok);        \
     }
-
-#define SETTER(Fn, T, VT)                                                                          \
-    FMI2_Export fmi2Status fmi2Set##Fn(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, \
-                                       const VT value[]) {                                         \
-        fmi2Status chk;                                                                            \
-        ENTER(Set##Fn);                                                                     \
-        if (nvr == 0) return fmi2OK;                                                               \
-        chk = check_set(g, "fmi2Set" #Fn, T, vr, nvr, value);                                      \
-        if (chk != fmi2OK) return chk;                                                             \
-        BEGIN_INNER(g);                                                                            \
-        return finish(g, "fmi2Set" #Fn, g_api.Set##Fn(g->inner, vr, nvr, value), 1);              \
-    }
-
+#define GETTER(Fn, T, VT) ACCESSOR(Get, Fn, T, VT, , check_get, 0)
+#define SETTER(Fn, T, VT) ACCESSOR(Set, Fn, T, VT, const, check_set, 1)
 GETTER(Real, T_REAL, fmi2Real)
 GETTER(Integer, T_INTEGER, fmi2Integer)
 GETTER(Boolean, T_BOOLEAN, fmi2Boolean)
@@ -667,21 +537,13 @@ static GuardFMUstate *as_state(fmi2FMUstate s) {
     return w;
 }
 
-static int check_can_get_set(Guard *g, const char *fname) {
-    if (!GUARD_CAN_GET_AND_SET_FMU_STATE) {
-        reject(g, "%s is not supported (canGetAndSetFMUstate is false in modelDescription.xml)", fname);
-        return 0;
-    }
-    return 1;
+/* a capability flag of modelDescription.xml: 1 if set, else the rejection */
+static int capable(Guard *g, int flag, const char *fname, const char *attribute) {
+    if (!flag) reject(g, "%s is not supported (%s is false in modelDescription.xml)", fname, attribute);
+    return flag;
 }
-
-static int check_can_serialize(Guard *g, const char *fname) {
-    if (!GUARD_CAN_SERIALIZE_FMU_STATE) {
-        reject(g, "%s is not supported (canSerializeFMUstate is false in modelDescription.xml)", fname);
-        return 0;
-    }
-    return 1;
-}
+#define check_can_get_set(g, fname) capable(g, GUARD_CAN_GET_AND_SET_FMU_STATE, fname, "canGetAndSetFMUstate")
+#define check_can_serialize(g, fname) capable(g, GUARD_CAN_SERIALIZE_FMU_STATE, fname, "canSerializeFMUstate")
 
 /* Free an inner FMU state on the guard's own account (one being replaced, or one the host never got):
  * its status counts like that of any inner call, and after fmi2Fatal nothing reaches the inner library
@@ -696,11 +558,38 @@ static fmi2Status free_inner(Guard *g, const char *fname, fmi2FMUstate *inner) {
     return r;
 }
 
+/* After the inner call that made `fresh` (status r): wrap it in w (a new wrapper if w is NULL, else the
+ * one it overwrites), on this instance's list, with the FMI state it restores. */
+static fmi2Status keep_state(Guard *g, const char *fname, fmi2Status r, fmi2FMUstate fresh, const char *null_is,
+                             GuardFMUstate *w, fmi2FMUstate *FMUstate, unsigned state) {
+    fmi2Status r2;
+    if (r > fmi2Warning) {
+        r2 = free_inner(g, fname, &fresh);
+        return r2 > r ? r2 : r;
+    }
+    if (fresh == NULL) return reject(g, "%s: inner library returned %s", fname, null_is);
+    if (w == NULL) {
+        w = (GuardFMUstate *)calloc(1, sizeof *w);
+        if (w == NULL) {
+            free_inner(g, fname, &fresh);
+            return reject(g, "%s: out of memory", fname);
+        }
+        w->magic = STATE_MAGIC;
+        *FMUstate = w;
+    } else {
+        r2 = free_inner(g, fname, &w->inner); /* overwrite an existing state */
+        if (r2 > r) r = r2;
+    }
+    core_own_state(&g->core, &w->link);
+    w->inner = fresh;
+    w->state = state;
+    return r;
+}
+
 FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) {
     fmi2FMUstate fresh = NULL;
     GuardFMUstate *w = NULL;
-    fmi2Status r, r2;
-    unsigned taken;
+    fmi2Status r;
     ENTER(GetFMUstate);
     if (!check_can_get_set(g, "fmi2GetFMUstate")) return fmi2Error;
     if (FMUstate == NULL) return reject(g, "fmi2GetFMUstate: FMUstate is NULL");
@@ -711,28 +600,7 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) 
     }
     BEGIN_INNER(g);
     r = finish(g, "fmi2GetFMUstate", g_api.GetFMUstate(g->inner, &fresh), 0);
-    if (r > fmi2Warning) {
-        r2 = free_inner(g, "fmi2GetFMUstate", &fresh);
-        return r2 > r ? r2 : r;
-    }
-    if (fresh == NULL) return reject(g, "fmi2GetFMUstate: inner library returned a NULL state");
-    taken = g->core.state;
-    if (w == NULL) {
-        w = (GuardFMUstate *)calloc(1, sizeof *w);
-        if (w == NULL) {
-            free_inner(g, "fmi2GetFMUstate", &fresh);
-            return reject(g, "fmi2GetFMUstate: out of memory");
-        }
-        w->magic = STATE_MAGIC;
-        *FMUstate = w;
-    } else {
-        r2 = free_inner(g, "fmi2GetFMUstate", &w->inner); /* overwrite an existing state */
-        if (r2 > r) r = r2;
-    }
-    core_own_state(&g->core, &w->link);
-    w->inner = fresh;
-    w->state = taken;
-    return r;
+    return keep_state(g, "fmi2GetFMUstate", r, fresh, "a NULL state", w, FMUstate, g->core.state);
 }
 
 FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
@@ -842,7 +710,7 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte s
     GuardFMUstate *w = NULL;
     fmi2FMUstate fresh = NULL;
     unsigned st;
-    fmi2Status r, r2;
+    fmi2Status r;
     ENTER(DeSerializeFMUstate);
     if (!check_can_serialize(g, "fmi2DeSerializeFMUstate")) return fmi2Error;
     if (serializedState == NULL) return reject(g, "fmi2DeSerializeFMUstate: serializedState is NULL");
@@ -861,27 +729,7 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte s
     r = finish(g, "fmi2DeSerializeFMUstate",
                g_api.DeSerializeFMUstate(g->inner, serializedState + SER_HEADER,
                                          size - SER_HEADER - SER_TRAILER, &fresh), 0);
-    if (r > fmi2Warning) {
-        r2 = free_inner(g, "fmi2DeSerializeFMUstate", &fresh);
-        return r2 > r ? r2 : r;
-    }
-    if (fresh == NULL) return reject(g, "fmi2DeSerializeFMUstate: inner library returned NULL");
-    if (w == NULL) {
-        w = (GuardFMUstate *)calloc(1, sizeof *w);
-        if (w == NULL) {
-            free_inner(g, "fmi2DeSerializeFMUstate", &fresh);
-            return reject(g, "fmi2DeSerializeFMUstate: out of memory");
-        }
-        w->magic = STATE_MAGIC;
-        *FMUstate = w;
-    } else {
-        r2 = free_inner(g, "fmi2DeSerializeFMUstate", &w->inner);
-        if (r2 > r) r = r2;
-    }
-    core_own_state(&g->core, &w->link);
-    w->inner = fresh;
-    w->state = st;
-    return r;
+    return keep_state(g, "fmi2DeSerializeFMUstate", r, fresh, "NULL", w, FMUstate, st);
 }
 
 /* ------------------------------------------------------------------ derivatives */
@@ -996,38 +844,17 @@ static fmi2Status status_unavailable(Guard *g, const char *fname, int kind) {
     return fmi2Discard;
 }
 
-#define STATUS_ENTER(f)                                                                            \
-    ENTER(f);                                                                                      \
-    if (value == NULL) return reject(g, "fmi2" #f ": value is NULL")
-
-FMI2_Export fmi2Status fmi2GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    STATUS_ENTER(GetStatus);
-    return status_unavailable(g, "fmi2GetStatus", (int)s);
-}
-
-FMI2_Export fmi2Status fmi2GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
-    STATUS_ENTER(GetRealStatus);
-    if (s != fmi2LastSuccessfulTime) return status_unavailable(g, "fmi2GetRealStatus", (int)s);
-    BEGIN_INNER(g);
-    return finish(g, "fmi2GetRealStatus", g_api.GetRealStatus(g->inner, s, value), 1);
-}
-
-FMI2_Export fmi2Status fmi2GetIntegerStatus(fmi2Component c, const fmi2StatusKind s,
-                                            fmi2Integer *value) {
-    STATUS_ENTER(GetIntegerStatus);
-    return status_unavailable(g, "fmi2GetIntegerStatus", (int)s);
-}
-
-FMI2_Export fmi2Status fmi2GetBooleanStatus(fmi2Component c, const fmi2StatusKind s,
-                                            fmi2Boolean *value) {
-    STATUS_ENTER(GetBooleanStatus);
-    if (s != fmi2Terminated) return status_unavailable(g, "fmi2GetBooleanStatus", (int)s);
-    BEGIN_INNER(g);
-    return finish(g, "fmi2GetBooleanStatus", g_api.GetBooleanStatus(g->inner, s, value), 1);
-}
-
-FMI2_Export fmi2Status fmi2GetStringStatus(fmi2Component c, const fmi2StatusKind s,
-                                           fmi2String *value) {
-    STATUS_ENTER(GetStringStatus);
-    return status_unavailable(g, "fmi2GetStringStatus", (int)s);
-}
+/* fmi2Get<Kind>Status: `answered` is the one status kind the backend answers (-1: none) */
+#define STATUS_GETTER(Kind, VT, answered)                                                               \
+    FMI2_Export fmi2Status fmi2Get##Kind##Status(fmi2Component c, const fmi2StatusKind s, VT *value) {   \
+        ENTER(Get##Kind##Status);                                                                       \
+        if (value == NULL) return reject(g, "fmi2Get" #Kind "Status: value is NULL");                   \
+        if ((int)s != (answered)) return status_unavailable(g, "fmi2Get" #Kind "Status", (int)s);       \
+        BEGIN_INNER(g);                                                                                 \
+        return finish(g, "fmi2Get" #Kind "Status", g_api.Get##Kind##Status(g->inner, s, value), 1);     \
+    }
+STATUS_GETTER(, fmi2Status, -1)
+STATUS_GETTER(Real, fmi2Real, fmi2LastSuccessfulTime)
+STATUS_GETTER(Integer, fmi2Integer, -1)
+STATUS_GETTER(Boolean, fmi2Boolean, fmi2Terminated)
+STATUS_GETTER(String, fmi2String, -1)

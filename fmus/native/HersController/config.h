@@ -40,9 +40,7 @@ typedef struct {
     double table_gain[HERS_N_TABLE];  /* _table: K(v) */
 } ModelDerived;
 
-/* no hidden state: the outputs and the configured objects are all there is */
-typedef struct {
-    int32_t none;
-} ModelHidden;
+/* no hidden state (the outputs and the configured objects are all there is): hers_slave.h gives ModelHidden and its hooks */
+#define MODEL_NO_HIDDEN
 
 #endif

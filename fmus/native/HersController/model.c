@@ -427,6 +427,16 @@ static double *table_F(ModelVariables *v, int j) { return (double *)(void *)((ch
 static double *table_vd(ModelVariables *v, int j) { return (double *)(void *)((char *)v + SEQ_fv_vd[j]); }
 
 /* a damper model: the outputs for the present inputs (HersController.update_outputs) */
+/* the measurement the law sees: the plant's outputs, the tire deflection from the tire force */
+static int measure(const ModelVariables *v, Measurement *m, PyErr *e) {
+    m->fd = v->fd;
+    m->vd = v->vd;
+    m->z2dot = v->z2dot;
+    m->z1dot = v->z1dot;
+    m->z2ddot = v->z2ddot;
+    return py_div(v->F_tire, v->k_t, &m->tire_defl, e);
+}
+
 typedef int Damper(Slave *S, PyErr *e);
 
 /* damper = hesa: the law picks the current, the HESA gives the force */
@@ -438,12 +448,7 @@ static int mode_hesa(Slave *S, PyErr *e) {
     double current, vd, f, slope;
     Gen g;
     int j;
-    m.fd = v->fd;
-    m.vd = v->vd;
-    m.z2dot = v->z2dot;
-    m.z1dot = v->z1dot;
-    m.z2ddot = v->z2ddot;
-    if (py_div(v->F_tire, v->k_t, &m.tire_defl, e)) return -1;
+    if (measure(v, &m, e)) return -1;
     if (command_current(d, &m, &current, e)) return -1;
     vd = m.vd;
     f = damper_force(vd, current, hp);
@@ -490,12 +495,7 @@ static int mode_ideal(Slave *S, PyErr *e) {
     Demand dm;
     double vd, f, c;
     int j;
-    m.fd = v->fd;
-    m.vd = v->vd;
-    m.z2dot = v->z2dot;
-    m.z1dot = v->z1dot;
-    m.z2ddot = v->z2ddot;
-    if (py_div(v->F_tire, v->k_t, &m.tire_defl, e)) return -1;
+    if (measure(v, &m, e)) return -1;
     if (demand(d->law_ideal, d, &m, &dm, e)) return -1;
     vd = m.vd;
     ideal_force(dm, vd, d->ctrl.I_max, &d->ideal, &f, &c);
@@ -515,14 +515,6 @@ static int mode_ideal(Slave *S, PyErr *e) {
 static Damper *const DAMPERS[] = {[damper_hesa] = mode_hesa, [damper_linear] = mode_linear,
                                   [damper_ideal] = mode_ideal};
 typedef char every_damper_has_c_code[sizeof DAMPERS / sizeof DAMPERS[0] == N_damper ? 1 : -1];
-
-void model_init_hidden(ModelHidden *h) { h->none = 0; }
-
-int model_hidden_problem(const SlaveState *st, PyStr *why) {
-    (void)st;
-    (void)why;
-    return 0;
-}
 
 /* HersController.configure */
 int model_configure(Slave *S, PyErr *e) {

@@ -12,9 +12,7 @@ typedef struct {
     double m_b, m_w, k_s, k_t;
 } ModelDerived;
 
-/* no hidden state: the plant's state is its outputs z2, z2dot, z1, z1dot */
-typedef struct {
-    int32_t none;
-} ModelHidden;
+/* no hidden state (the plant's state is its outputs z2, z2dot, z1, z1dot): hers_slave.h gives ModelHidden and its hooks */
+#define MODEL_NO_HIDDEN
 
 #endif

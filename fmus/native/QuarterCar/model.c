@@ -93,14 +93,6 @@ static void publish(ModelVariables *v, const double x[4], double a2, double a1, 
     v->F_tire = v->k_t * (x[2] - q);
 }
 
-void model_init_hidden(ModelHidden *h) { h->none = 0; }
-
-int model_hidden_problem(const SlaveState *st, PyStr *why) {
-    (void)st;
-    (void)why;
-    return 0;
-}
-
 /* QuarterCar.configure: values_of(QuarterCarParams) */
 int model_configure(Slave *S, PyErr *e) {
     ModelDerived *p = &S->s.d;

@@ -15,6 +15,10 @@
 #include "fmi2_api.h"
 #include "hers_slave.h"
 
+#if defined(__GNUC__)
+#pragma GCC diagnostic ignored "-Wunused-parameter" /* the FMI signatures carry what the model needs not */
+#endif
+
 const char *const backend_what = "the native model";
 const char *const backend_sync_note = "the native model steps synchronously";
 
@@ -42,19 +46,12 @@ static fmi2Status unsupported(Inner *in, const char *what) {
     return fmi2Error;
 }
 
-#define INNER(c)                   \
-    Inner *in = (Inner *)(c); \
-    (void)in
+#define INNER(c) Inner *in = (Inner *)(c)
 
 static fmi2Component native_Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                                          fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
                                          fmi2Boolean visible, fmi2Boolean loggingOn) {
     Inner *in;
-    (void)fmuType;
-    (void)fmuGUID;
-    (void)fmuResourceLocation;
-    (void)visible;
-    (void)loggingOn;
     if (functions == NULL || instanceName == NULL) return NULL;
     in = (Inner *)calloc(1, sizeof *in);
     if (in == NULL) return NULL;
@@ -77,28 +74,18 @@ static void native_FreeInstance(fmi2Component c) {
 static fmi2Status native_SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fmi2Real tolerance,
                                           fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime) {
     INNER(c);
-    (void)toleranceDefined;
-    (void)tolerance;
-    (void)stopTimeDefined;
-    (void)stopTime;
     slave_setup_experiment(in->slave, startTime);
     return fmi2OK;
 }
 
-static fmi2Status native_EnterInitializationMode(fmi2Component c) {
-    INNER(c);
-    return fmi2OK;
-}
+static fmi2Status native_EnterInitializationMode(fmi2Component c) { return fmi2OK; }
 
 static fmi2Status native_ExitInitializationMode(fmi2Component c) {
     INNER(c);
     return (fmi2Status)slave_exit_initialization(in->slave);
 }
 
-static fmi2Status native_Terminate(fmi2Component c) {
-    INNER(c);
-    return fmi2OK;
-}
+static fmi2Status native_Terminate(fmi2Component c) { return fmi2OK; }
 
 static fmi2Status native_Reset(fmi2Component c) {
     INNER(c);
@@ -106,67 +93,29 @@ static fmi2Status native_Reset(fmi2Component c) {
     return fmi2OK;
 }
 
-static fmi2Status native_GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[]) {
-    size_t i;
-    INNER(c);
-    for (i = 0; i < nvr; i++) value[i] = slave_get_real(in->slave, vr[i]);
-    return fmi2OK;
-}
+/* every value reference reaching these is a variable of the type (the shell checks it) */
+#define ACCESSOR(Dir, Fn, CONST, VT, action)                                                                   \
+    static fmi2Status native_##Dir##Fn(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,             \
+                                       CONST VT value[]) {                                                     \
+        size_t i;                                                                                              \
+        INNER(c);                                                                                              \
+        for (i = 0; i < nvr; i++) action;                                                                      \
+        return fmi2OK;                                                                                         \
+    }
+ACCESSOR(Get, Real, , fmi2Real, value[i] = slave_get_real(in->slave, vr[i]))
+ACCESSOR(Get, Integer, , fmi2Integer, value[i] = slave_get_int(in->slave, vr[i]))
+ACCESSOR(Get, Boolean, , fmi2Boolean, value[i] = slave_get_int(in->slave, vr[i]) ? fmi2True : fmi2False)
+ACCESSOR(Set, Real, const, fmi2Real, slave_set_real(in->slave, vr[i], value[i]))
+ACCESSOR(Set, Integer, const, fmi2Integer, slave_set_integer(in->slave, vr[i], value[i]))
+ACCESSOR(Set, Boolean, const, fmi2Boolean, slave_set_boolean(in->slave, vr[i], value[i]))
 
-static fmi2Status native_GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                     fmi2Integer value[]) {
-    size_t i;
-    INNER(c);
-    for (i = 0; i < nvr; i++) value[i] = slave_get_int(in->slave, vr[i]);
-    return fmi2OK;
-}
-
-static fmi2Status native_GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                     fmi2Boolean value[]) {
-    size_t i;
-    INNER(c);
-    for (i = 0; i < nvr; i++) value[i] = slave_get_int(in->slave, vr[i]) ? fmi2True : fmi2False;
-    return fmi2OK;
-}
-
-static fmi2Status native_GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                    fmi2String value[]) {
-    INNER(c);
-    (void)vr;
-    (void)value;
-    return nvr == 0 ? fmi2OK : unsupported(in, "fmi2GetString (the model has no String variables)");
-}
-
-static fmi2Status native_SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                  const fmi2Real value[]) {
-    size_t i;
-    INNER(c);
-    for (i = 0; i < nvr; i++) slave_set_real(in->slave, vr[i], value[i]);
-    return fmi2OK;
-}
-
-static fmi2Status native_SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                     const fmi2Integer value[]) {
-    size_t i;
-    INNER(c);
-    for (i = 0; i < nvr; i++) slave_set_integer(in->slave, vr[i], value[i]);
-    return fmi2OK;
-}
-
-static fmi2Status native_SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                     const fmi2Boolean value[]) {
-    size_t i;
-    INNER(c);
-    for (i = 0; i < nvr; i++) slave_set_boolean(in->slave, vr[i], value[i]);
-    return fmi2OK;
+static fmi2Status native_GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
+    return nvr == 0 ? fmi2OK : unsupported((Inner *)c, "fmi2GetString (the model has no String variables)");
 }
 
 static fmi2Status native_SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                    const fmi2String value[]) {
-    INNER(c);
-    (void)vr;
-    (void)value;
-    return nvr == 0 ? fmi2OK : unsupported(in, "fmi2SetString (the model has no String variables)");
+                                   const fmi2String value[]) {
+    return nvr == 0 ? fmi2OK : unsupported((Inner *)c, "fmi2SetString (the model has no String variables)");
 }
 
 /* ---- FMU state: a copy of the slave's struct ------------------------------------------------ */
@@ -190,9 +139,7 @@ static fmi2Status native_SetFMUstate(fmi2Component c, fmi2FMUstate state) {
 }
 
 static fmi2Status native_FreeFMUstate(fmi2Component c, fmi2FMUstate *state) {
-    SlaveSnapshot *snap;
-    INNER(c);
-    snap = (SlaveSnapshot *)*state;
+    SlaveSnapshot *snap = (SlaveSnapshot *)*state;
     if (snap != NULL) snap->magic = 0;
     free(snap);
     *state = NULL;
@@ -200,8 +147,6 @@ static fmi2Status native_FreeFMUstate(fmi2Component c, fmi2FMUstate *state) {
 }
 
 static fmi2Status native_SerializedFMUstateSize(fmi2Component c, fmi2FMUstate state, size_t *size) {
-    INNER(c);
-    (void)state;
     *size = slave_serialized_size();
     return fmi2OK;
 }
@@ -255,59 +200,20 @@ static fmi2Status native_GetDirectionalDerivative(fmi2Component c, const fmi2Val
         return fmi2OK;
     }
 #else
-    (void)vUnknown_ref;
-    (void)nUnknown;
-    (void)vKnown_ref;
-    (void)nKnown;
-    (void)dvKnown;
-    (void)dvUnknown;
     return unsupported(in, "fmi2GetDirectionalDerivative");
 #endif
-}
-
-static fmi2Status native_SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                                  const fmi2Integer order[], const fmi2Real value[]) {
-    INNER(c);
-    (void)vr;
-    (void)nvr;
-    (void)order;
-    (void)value;
-    return unsupported(in, "fmi2SetRealInputDerivatives");
-}
-
-static fmi2Status native_GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
-                                                   const fmi2Integer order[], fmi2Real value[]) {
-    INNER(c);
-    (void)vr;
-    (void)nvr;
-    (void)order;
-    (void)value;
-    return unsupported(in, "fmi2GetRealOutputDerivatives");
 }
 
 /* ---- stepping ----------------------------------------------------------------------------------- */
 static fmi2Status native_DoStep(fmi2Component c, fmi2Real currentCommunicationPoint,
                                  fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint) {
     INNER(c);
-    (void)noSetFMUStatePriorToCurrentPoint;
     if (slave_do_step(in->slave, currentCommunicationPoint, communicationStepSize)) {
         in->last_successful_time = currentCommunicationPoint + communicationStepSize;
         return fmi2OK;
     }
     in->last_successful_time = currentCommunicationPoint;
     return fmi2Discard;
-}
-
-static fmi2Status native_CancelStep(fmi2Component c) {
-    INNER(c);
-    return unsupported(in, "fmi2CancelStep");
-}
-
-static fmi2Status native_GetStatus(fmi2Component c, const fmi2StatusKind s, fmi2Status *value) {
-    INNER(c);
-    (void)s;
-    (void)value;
-    return unsupported(in, "fmi2GetStatus");
 }
 
 static fmi2Status native_GetRealStatus(fmi2Component c, const fmi2StatusKind s, fmi2Real *value) {
@@ -317,13 +223,6 @@ static fmi2Status native_GetRealStatus(fmi2Component c, const fmi2StatusKind s, 
     return fmi2OK;
 }
 
-static fmi2Status native_GetIntegerStatus(fmi2Component c, const fmi2StatusKind s, fmi2Integer *value) {
-    INNER(c);
-    (void)s;
-    (void)value;
-    return unsupported(in, "fmi2GetIntegerStatus");
-}
-
 static fmi2Status native_GetBooleanStatus(fmi2Component c, const fmi2StatusKind s, fmi2Boolean *value) {
     INNER(c);
     if (s != fmi2Terminated) return unsupported(in, "fmi2GetBooleanStatus for this status kind");
@@ -331,25 +230,30 @@ static fmi2Status native_GetBooleanStatus(fmi2Component c, const fmi2StatusKind 
     return fmi2OK;
 }
 
-static fmi2Status native_GetStringStatus(fmi2Component c, const fmi2StatusKind s, fmi2String *value) {
-    INNER(c);
-    (void)s;
-    (void)value;
-    return unsupported(in, "fmi2GetStringStatus");
-}
+/* what the model does not provide: the message cppfmu gives */
+#define UNSUPPORTED(Fn, ...)                                                                   \
+    static fmi2Status native_##Fn(fmi2Component c, __VA_ARGS__) {                               \
+        return unsupported((Inner *)c, "fmi2" #Fn);                                            \
+    }
+UNSUPPORTED(SetRealInputDerivatives, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer order[],
+            const fmi2Real value[])
+UNSUPPORTED(GetRealOutputDerivatives, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer order[],
+            fmi2Real value[])
+UNSUPPORTED(GetStatus, const fmi2StatusKind s, fmi2Status *value)
+UNSUPPORTED(GetIntegerStatus, const fmi2StatusKind s, fmi2Integer *value)
+UNSUPPORTED(GetStringStatus, const fmi2StatusKind s, fmi2String *value)
+static fmi2Status native_CancelStep(fmi2Component c) { return unsupported((Inner *)c, "fmi2CancelStep"); }
 
 #define NATIVE_OF(f, mask) native_##f,
 static const Fmi2Api native = {FMI2_FUNCTIONS(NATIVE_OF)};
 
 int backend_load(Fmi2Api *api, char *err, size_t errlen, char *warn, size_t warnlen) {
-    (void)err, (void)errlen, (void)warn, (void)warnlen;
     *api = native;
     return 1;
 }
 
 /* a C model reads no resources */
 int backend_resources_ok(const char *uri, char *why, size_t whylen) {
-    (void)uri, (void)why, (void)whylen;
     return 1;
 }
 

@@ -1,34 +1,7 @@
 /*
- * fmi3_api.c - the FMI 3.0 co-simulation functions of a native FMU (FMI_VERSION 3).
- *
- * The same slave (hers_slave.c) and model as the FMI 2.0 build, behind an FMI 3.0 state machine that
- * follows the FMI 2.0 guard's rules and wording with the FMI 3.0 names:
- *  - a call not allowed in the present state, an unknown value reference, a variable that cannot be
- *    set in this state, a non-finite Float64, a non-positive or non-finite step, a step past stopTime
- *    returns fmi3Error with a logged message and puts the instance into the error state;
- *  - an error the model logs during a call makes the call return fmi3Error (the model's messages are
- *    those of the Python build); a step the model discards returns fmi3Discard and keeps the outputs
- *    of the last good communication point;
- *  - messages with status >= fmi3Warning always reach the logger, fmi3OK messages only with loggingOn;
- *  - FMU states are copies of the slave's struct; a serialized state carries the FMI state, a hash of
- *    the instantiation token and a CRC-32, and is refused if either does not match.
- *
- * Co-simulation only (hasEventMode = false, so eventModeUsed = true is refused at instantiation); no
- * clocks, no event mode, no configuration mode.  An FMU state belongs to the instance that made it (or
- * last overwrote it); fmi3FreeInstance frees the states the host did not free.
- *
- *   function                            Inst Init Step Term Err  (x = allowed)
- *   fmi3SetDebugLogging                  x    x    x    x    x
- *   fmi3EnterInitializationMode          x    -    -    -    -
- *   fmi3ExitInitializationMode           -    x    -    -    -
- *   fmi3Get<Type>                        -    x    x    x    x
- *   fmi3Set<Type>                        x    x    x    -    -   (per variable: parameters before the
- *                                                                   step mode, inputs always)
- *   fmi3DoStep                           -    -    x    -    -
- *   fmi3Terminate                        -    -    x    -    -
- *   fmi3Reset, fmi3*FMUState             x    x    x    x    x
- *   fmi3GetDirectionalDerivative         -    x    x    x    x
- *   fmi3FreeInstance                     x    x    x    x    x   (and after fmi3Fatal)
+ * fmi3_api.c - the FMI 3.0 co-simulation shell of a native FMU (FMI_VERSION 3) over the core (fmu_core.c) and
+ * the slave (hers_slave.c): the FMI 2.0 guard's rules and wording with the FMI 3.0 names.  Co-simulation only
+ * (no event mode, clocks or configuration mode).  The rules and the state table: fmus/native/README.md.
  */
 #include "fmi_version.h"
 #if FMI_VERSION == 3
@@ -50,6 +23,10 @@
 #endif
 #include "fmu_core.h"
 #include "hers_slave.h"
+
+#if defined(__GNUC__)
+#pragma GCC diagnostic ignored "-Wunused-parameter" /* the FMI signatures carry what the model needs not */
+#endif
 
 enum { S_INST = 1 << 0, S_INIT = 1 << 1, S_STEP = 1 << 2, S_TERM = 1 << 3, S_ERROR = 1 << 4, S_FATAL = 1 << 5 };
 static const char *const state_names[6] = {"instantiated", "initializationMode", "stepMode", "terminated", "error",
@@ -204,7 +181,6 @@ FMI3_Export fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, f
                                                       fmi3String resourcePath, fmi3Boolean visible,
                                                       fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment,
                                                       fmi3LogMessageCallback logMessage) {
-    (void)instanceName, (void)instantiationToken, (void)resourcePath, (void)visible, (void)loggingOn;
     no_instance(instanceEnvironment, logMessage,
                 "fmi3InstantiateModelExchange: " MODEL_NAME " is a co-simulation FMU only");
     return NULL;
@@ -215,8 +191,6 @@ FMI3_Export fmi3Instance fmi3InstantiateScheduledExecution(
     fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment, fmi3LogMessageCallback logMessage,
     fmi3ClockUpdateCallback clockUpdate, fmi3LockPreemptionCallback lockPreemption,
     fmi3UnlockPreemptionCallback unlockPreemption) {
-    (void)instanceName, (void)instantiationToken, (void)resourcePath, (void)visible, (void)loggingOn;
-    (void)clockUpdate, (void)lockPreemption, (void)unlockPreemption;
     no_instance(instanceEnvironment, logMessage,
                 "fmi3InstantiateScheduledExecution: " MODEL_NAME " is a co-simulation FMU only");
     return NULL;
@@ -230,8 +204,6 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
     fmi3IntermediateUpdateCallback intermediateUpdate) {
     Fmu3 *f;
     char buf[512];
-    (void)resourcePath, (void)visible, (void)earlyReturnAllowed;
-    (void)requiredIntermediateVariables, (void)intermediateUpdate;
     if (instanceName == NULL || instanceName[0] == '\0') {
         no_instance(instanceEnvironment, logMessage,
                     "fmi3InstantiateCoSimulation: instanceName must be a non-empty string");
@@ -281,7 +253,6 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
 
 static void free_left_over(FmuCore *core, FmuStateLink *link) {
     State3 *w = (State3 *)link;
-    (void)core;
     w->magic = 0;
     free(w);
 }
@@ -336,83 +307,43 @@ FMI3_Export fmi3Status fmi3Reset(fmi3Instance instance) {
 }
 
 /* ------------------------------------------------------------------------------ get / set */
-FMI3_Export fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                      size_t nValueReferences, fmi3Float64 values[], size_t nValues) {
-    size_t i;
-    fmi3Status r;
-    ENTER(GetFloat64);
-    r = check_values(f, "fmi3GetFloat64", HV_REAL, 0, valueReferences, nValueReferences, values, nValues);
-    if (r != fmi3OK) return r;
-    for (i = 0; i < nValueReferences; i++)
-        values[i] = valueReferences[i] == TIME_VR ? f->time : slave_get_real(f->slave, valueReferences[i]);
-    return fmi3OK;
-}
-
-FMI3_Export fmi3Status fmi3GetInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                    size_t nValueReferences, fmi3Int32 values[], size_t nValues) {
-    size_t i;
-    fmi3Status r;
-    ENTER(GetInt32);
-    r = check_values(f, "fmi3GetInt32", HV_INTEGER, 0, valueReferences, nValueReferences, values, nValues);
-    if (r != fmi3OK) return r;
-    for (i = 0; i < nValueReferences; i++) values[i] = slave_get_int(f->slave, valueReferences[i]);
-    return fmi3OK;
-}
-
-FMI3_Export fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                      size_t nValueReferences, fmi3Boolean values[], size_t nValues) {
-    size_t i;
-    fmi3Status r;
-    ENTER(GetBoolean);
-    r = check_values(f, "fmi3GetBoolean", HV_BOOLEAN, 0, valueReferences, nValueReferences, values, nValues);
-    if (r != fmi3OK) return r;
-    for (i = 0; i < nValueReferences; i++) values[i] = slave_get_int(f->slave, valueReferences[i]) != 0;
-    return fmi3OK;
-}
-
-FMI3_Export fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                      size_t nValueReferences, const fmi3Float64 values[], size_t nValues) {
-    size_t i;
-    fmi3Status r;
-    ENTER(SetFloat64);
-    r = check_values(f, "fmi3SetFloat64", HV_REAL, 1, valueReferences, nValueReferences, values, nValues);
-    if (r != fmi3OK) return r;
-    for (i = 0; i < nValueReferences; i++) slave_set_real(f->slave, valueReferences[i], values[i]);
-    return finish(f, HS_OK);
-}
-
-FMI3_Export fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                    size_t nValueReferences, const fmi3Int32 values[], size_t nValues) {
-    size_t i;
-    fmi3Status r;
-    ENTER(SetInt32);
-    r = check_values(f, "fmi3SetInt32", HV_INTEGER, 1, valueReferences, nValueReferences, values, nValues);
-    if (r != fmi3OK) return r;
-    for (i = 0; i < nValueReferences; i++) slave_set_integer(f->slave, valueReferences[i], values[i]);
-    return finish(f, HS_OK);
-}
-
-FMI3_Export fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                      size_t nValueReferences, const fmi3Boolean values[], size_t nValues) {
-    size_t i;
-    fmi3Status r;
-    ENTER(SetBoolean);
-    r = check_values(f, "fmi3SetBoolean", HV_BOOLEAN, 1, valueReferences, nValueReferences, values, nValues);
-    if (r != fmi3OK) return r;
-    for (i = 0; i < nValueReferences; i++) slave_set_boolean(f->slave, valueReferences[i], values[i] ? 1 : 0);
-    return finish(f, HS_OK);
-}
+/* Dir Get or Set; `get` reads value reference vr[i], `set` writes values[i] */
+#define ACCESSOR(Dir, Fn, T, VT, CONST, mask_set, action, done)                                               \
+    FMI3_Export fmi3Status fmi3##Dir##Fn(fmi3Instance instance, const fmi3ValueReference valueReferences[],    \
+                                         size_t nValueReferences, CONST VT values[], size_t nValues) {        \
+        size_t i;                                                                                             \
+        fmi3Status r;                                                                                         \
+        ENTER(Dir##Fn);                                                                                       \
+        r = check_values(f, "fmi3" #Dir #Fn, T, mask_set, valueReferences, nValueReferences, values, nValues); \
+        if (r != fmi3OK) return r;                                                                            \
+        for (i = 0; i < nValueReferences; i++) action;                                                        \
+        return done;                                                                                          \
+    }
+#define VR valueReferences[i]
+ACCESSOR(Get, Float64, HV_REAL, fmi3Float64, , 0,
+         values[i] = VR == TIME_VR ? f->time : slave_get_real(f->slave, VR), fmi3OK)
+ACCESSOR(Get, Int32, HV_INTEGER, fmi3Int32, , 0, values[i] = slave_get_int(f->slave, VR), fmi3OK)
+ACCESSOR(Get, Boolean, HV_BOOLEAN, fmi3Boolean, , 0, values[i] = slave_get_int(f->slave, VR) != 0, fmi3OK)
+ACCESSOR(Set, Float64, HV_REAL, fmi3Float64, const, 1, slave_set_real(f->slave, VR, values[i]), finish(f, HS_OK))
+ACCESSOR(Set, Int32, HV_INTEGER, fmi3Int32, const, 1, slave_set_integer(f->slave, VR, values[i]), finish(f, HS_OK))
+ACCESSOR(Set, Boolean, HV_BOOLEAN, fmi3Boolean, const, 1, slave_set_boolean(f->slave, VR, values[i] ? 1 : 0),
+         finish(f, HS_OK))
+#undef VR
 
 /* the types this model has no variable of: every value reference is unknown */
+static fmi3Status no_variables(fmi3Instance instance, const char *fname, unsigned mask,
+                               const fmi3ValueReference valueReferences[], size_t nValueReferences,
+                               const void *values, size_t nValues) {
+    ENTER_MASK(fname, mask);
+    if (nValueReferences == 0) return fmi3OK;
+    if (valueReferences == NULL) return reject(f, "%s: valueReferences is NULL", fname);
+    return unknown_vr(f, fname, -1, valueReferences[0]);
+}
 #define NO_VARIABLES_OF(Fn, VT, CONST)                                                                     \
     FMI3_Export fmi3Status fmi3##Fn(fmi3Instance instance, const fmi3ValueReference valueReferences[],     \
                                     size_t nValueReferences, CONST VT values[], size_t nValues) {          \
-        ENTER_MASK("fmi3" #Fn, #Fn[0] == 'G' ? M_GET : M_SET);                                                  \
-        (void)values;                                                                                       \
-        (void)nValues;                                                                                      \
-        if (nValueReferences == 0) return fmi3OK;                                                           \
-        if (valueReferences == NULL) return reject(f, "fmi3" #Fn ": valueReferences is NULL");             \
-        return unknown_vr(f, "fmi3" #Fn, -1, valueReferences[0]);                                           \
+        return no_variables(instance, "fmi3" #Fn, #Fn[0] == 'G' ? M_GET : M_SET, valueReferences,         \
+                            nValueReferences, values, nValues);                                            \
     }
 NO_VARIABLES_OF(GetFloat32, fmi3Float32, )
 NO_VARIABLES_OF(GetInt8, fmi3Int8, )
@@ -433,31 +364,17 @@ NO_VARIABLES_OF(SetInt64, fmi3Int64, const)
 NO_VARIABLES_OF(SetUInt64, fmi3UInt64, const)
 NO_VARIABLES_OF(SetString, fmi3String, const)
 
-FMI3_Export fmi3Status fmi3GetBinary(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                     size_t nValueReferences, size_t valueSizes[], fmi3Binary values[],
-                                     size_t nValues) {
-    ENTER_MASK("fmi3GetBinary", M_GET);
-    (void)valueSizes, (void)values, (void)nValues;
-    if (nValueReferences == 0) return fmi3OK;
-    if (valueReferences == NULL) return reject(f, "fmi3GetBinary: valueReferences is NULL");
-    return unknown_vr(f, "fmi3GetBinary", -1, valueReferences[0]);
-}
-
-FMI3_Export fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                     size_t nValueReferences, const size_t valueSizes[], const fmi3Binary values[],
-                                     size_t nValues) {
-    ENTER_MASK("fmi3SetBinary", M_SET);
-    (void)valueSizes, (void)values, (void)nValues;
-    if (nValueReferences == 0) return fmi3OK;
-    if (valueReferences == NULL) return reject(f, "fmi3SetBinary: valueReferences is NULL");
-    return unknown_vr(f, "fmi3SetBinary", -1, valueReferences[0]);
-}
+#define NO_BINARY(Fn, CONST)                                                                                \
+    FMI3_Export fmi3Status fmi3##Fn(fmi3Instance instance, const fmi3ValueReference valueReferences[],         \
+                                    size_t nValueReferences, CONST size_t valueSizes[], CONST fmi3Binary values[], \
+                                    size_t nValues) {                                                          \
+        return no_variables(instance, "fmi3" #Fn, #Fn[0] == 'G' ? M_GET : M_SET, valueReferences,             \
+                            nValueReferences, values, nValues);                                                \
+    }
+NO_BINARY(GetBinary, )
+NO_BINARY(SetBinary, const)
 
 /* ------------------------------------------------------------------------------ not provided */
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-parameter" /* the arguments of a function that is not provided */
-#endif
 static fmi3Status not_provided(fmi3Instance instance, const char *what) {
     Fmu3 *f = as_fmu(instance);
     if (f == NULL) return fmi3Error;
@@ -518,9 +435,6 @@ NOT_PROVIDED(GetNumberOfContinuousStates, size_t *nContinuousStates)
 NOT_PROVIDED(GetOutputDerivatives, const fmi3ValueReference valueReferences[], size_t nValueReferences,
              const fmi3Int32 orders[], fmi3Float64 values[], size_t nValues)
 NOT_PROVIDED(ActivateModelPartition, fmi3ValueReference clockReference, fmi3Float64 activationTime)
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
 
 /* ------------------------------------------------------------------------------ derivatives */
 FMI3_Export fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[],
@@ -559,8 +473,6 @@ FMI3_Export fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const
         return fmi3OK;
     }
 #else
-    (void)unknowns, (void)nUnknowns, (void)knowns, (void)nKnowns, (void)seed, (void)nSeed, (void)sensitivity;
-    (void)nSensitivity;
     return reject(f, "fmi3GetDirectionalDerivative is not supported (providesDirectionalDerivatives is false)");
 #endif
 }
@@ -573,7 +485,6 @@ FMI3_Export fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentComm
     double t = currentCommunicationPoint, h = communicationStepSize;
     int ok;
     ENTER(DoStep);
-    (void)noSetFMUStatePriorToCurrentPoint;
     if (eventHandlingNeeded == NULL || terminateSimulation == NULL || earlyReturn == NULL || lastSuccessfulTime == NULL)
         return reject(f, "fmi3DoStep: an output argument is NULL");
     *eventHandlingNeeded = fmi3False;
@@ -596,23 +507,33 @@ static State3 *as_state(fmi3FMUState s) {
     return (w != NULL && w->magic == STATE3_MAGIC) ? w : NULL;
 }
 
+/* the FMU state *FMUState (a new one if NULL), on this instance's list, with the FMI state and time it
+ * restores; NULL after the rejection */
+static State3 *keep_state(Fmu3 *f, const char *fname, fmi3FMUState *FMUState, unsigned state, double time) {
+    State3 *w = (State3 *)*FMUState;
+    if (w != NULL && as_state(w) == NULL) {
+        reject(f, "%s: *FMUState is neither NULL nor a state of this FMU", fname);
+        return NULL;
+    }
+    if (w == NULL && (w = (State3 *)calloc(1, sizeof *w)) == NULL) {
+        reject(f, "%s: out of memory", fname);
+        return NULL;
+    }
+    core_own_state(&f->core, &w->link);
+    w->magic = STATE3_MAGIC;
+    w->state = state;
+    w->time = time;
+    *FMUState = w;
+    return w;
+}
+
 FMI3_Export fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState) {
     State3 *w;
     ENTER(GetFMUState);
     if (FMUState == NULL) return reject(f, "fmi3GetFMUState: FMUState is NULL");
-    w = (State3 *)*FMUState;
-    if (w != NULL && as_state(w) == NULL)
-        return reject(f, "fmi3GetFMUState: *FMUState is neither NULL nor a state of this FMU");
-    if (w == NULL) {
-        w = (State3 *)calloc(1, sizeof *w);
-        if (w == NULL) return reject(f, "fmi3GetFMUState: out of memory");
-    }
-    core_own_state(&f->core, &w->link);
-    w->magic = STATE3_MAGIC;
-    w->state = f->core.state;
-    w->time = f->time;
+    w = keep_state(f, "fmi3GetFMUState", FMUState, f->core.state, f->time);
+    if (w == NULL) return fmi3Error;
     slave_snapshot(f->slave, &w->snap);
-    *FMUState = w;
     return fmi3OK;
 }
 
@@ -690,19 +611,9 @@ FMI3_Export fmi3Status fmi3DeserializeFMUState(fmi3Instance instance, const fmi3
     memcpy(&t, in + 8, sizeof t);
     if (!isfinite(t))
         return reject(f, "fmi3DeserializeFMUState: the serialized state holds the time %g (it must be finite)", t);
-    w = (State3 *)*FMUState;
-    if (w != NULL && as_state(w) == NULL)
-        return reject(f, "fmi3DeserializeFMUState: *FMUState is neither NULL nor a state of this FMU");
-    if (w == NULL) {
-        w = (State3 *)calloc(1, sizeof *w);
-        if (w == NULL) return reject(f, "fmi3DeserializeFMUState: out of memory");
-    }
-    core_own_state(&f->core, &w->link);
-    w->magic = STATE3_MAGIC;
-    w->state = st;
-    w->time = t;
+    w = keep_state(f, "fmi3DeserializeFMUState", FMUState, st, t);
+    if (w == NULL) return fmi3Error;
     slave_deserialize(in + SER_HEADER, size - SER_HEADER - SER_TRAILER, &w->snap);
-    *FMUState = w;
     return fmi3OK;
 }
 

@@ -9,18 +9,13 @@
 #include <string.h>
 
 /* ------------------------------------------------------------------------------ variables */
-static double *real_at(ModelVariables *v, const HersVar *var) {
-    return (double *)(void *)((char *)v + var->offset);
-}
-static const double *creal_at(const ModelVariables *v, const HersVar *var) {
-    return (const double *)(const void *)((const char *)v + var->offset);
-}
-static int32_t *int_at(ModelVariables *v, const HersVar *var) {
-    return (int32_t *)(void *)((char *)v + var->offset);
-}
-static const int32_t *cint_at(const ModelVariables *v, const HersVar *var) {
-    return (const int32_t *)(const void *)((const char *)v + var->offset);
-}
+/* the field of variable `var` in the struct at `v`, of type T (CT the const one) */
+#define AT(T, v, var) ((T *)(void *)((char *)(v) + (var)->offset))
+#define CAT(T, v, var) ((const T *)(const void *)((const char *)(v) + (var)->offset))
+#define real_at(v, var) AT(double, v, var)
+#define creal_at(v, var) CAT(double, v, var)
+#define int_at(v, var) AT(int32_t, v, var)
+#define cint_at(v, var) CAT(int32_t, v, var)
 
 static void template_msg(PyStr *msg, const char *const tpl[2], double x) {
     ps_cat(msg, tpl[0]);
@@ -75,6 +70,11 @@ int slave_check_fields(const Slave *S, const uint32_t *vrs, int n, PyErr *e) {
     return 0;
 }
 
+#ifdef MODEL_NO_HIDDEN /* the hidden-state hooks of a model without hidden state */
+void model_init_hidden(ModelHidden *h) { h->none = 0; }
+int model_hidden_problem(const SlaveState *st, PyStr *why) { return (void)st, (void)why, 0; }
+#endif
+
 /* ------------------------------------------------------------------------------ logging */
 void slave_log(Slave *S, int status, const char *message) {
     /* Fmi2Slave.log: category "logStatus<Status>", or "logAll" where no such category is declared */
@@ -83,16 +83,6 @@ void slave_log(Slave *S, int status, const char *message) {
     int k = status < 0 ? 0 : (status > 4 ? 4 : status);
     if (status > S->worst) S->worst = status;
     if (S->log) S->log(S->log_env, status, category[k], message);
-}
-
-void slave_log_prefixed(Slave *S, int status, const char *text) {
-    char buf[HERS_MSG_MAX];
-    PyStr m;
-    ps_init(&m, buf, sizeof buf);
-    ps_cat(&m, S->name);
-    ps_cat(&m, ": ");
-    ps_cat(&m, text);
-    slave_log(S, status, buf);
 }
 
 /* ------------------------------------------------------------------------------ life cycle */
@@ -213,22 +203,7 @@ int slave_do_step(Slave *S, double t, double h) {
     PyStr m, b;
     int ok;
     ps_init(&m, buf, sizeof buf);
-    if (!(h > 0.0 && isfinite(h))) {
-        ps_cat(&m, S->name);
-        ps_cat(&m, ": communicationStepSize must be > 0 but was ");
-        ps_repr(&m, h);
-        ps_cat(&m, " (s)");
-        slave_log(S, HS_ERROR, buf);
-        return 0;
-    }
-    if (!isfinite(t)) {
-        ps_cat(&m, S->name);
-        ps_cat(&m, ": currentCommunicationPoint must be finite but was ");
-        ps_repr(&m, t);
-        ps_cat(&m, " (s)");
-        slave_log(S, HS_ERROR, buf);
-        return 0;
-    }
+    /* a non-finite time or a step <= 0 the shells refuse before (core_check_step) */
     if (!S->s.ready) {
         ps_cat(&m, S->name);
         ps_cat(&m, ": cannot step: ");

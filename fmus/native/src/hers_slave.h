@@ -28,6 +28,11 @@
  * ModelHidden (state that is in no variable, saved with the FMU state only when initialized, like
  * HersSlave.hidden_state) */
 #include "config.h"
+#ifdef MODEL_NO_HIDDEN
+typedef struct {
+    int32_t none;
+} ModelHidden;
+#endif
 
 typedef struct {
     ModelVariables v;
@@ -113,8 +118,6 @@ static inline int32_t slave_get_int(const Slave *S, uint32_t vr) {
 }
 
 void slave_log(Slave *S, int status, const char *message);
-/* "<instance>: " + text, logged */
-void slave_log_prefixed(Slave *S, int status, const char *text);
 
 /* ---- FMU state ----------------------------------------------------------------------------- */
 void slave_snapshot(const Slave *S, SlaveSnapshot *out);
