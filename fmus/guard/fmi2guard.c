@@ -519,16 +519,11 @@ TRANSITION(Reset, S_INSTANTIATED, g->core.stop_defined = 0) /* fmi2Reset forgets
         BEGIN_INNER(g);                                                                                \
         return finish(g, "fmi2" #Dir #Fn, g_api.Dir##Fn(g->inner, vr, nvr, value), discard_ok);        \
     }
-#define GETTER(Fn, T, VT) ACCESSOR(Get, Fn, T, VT, , check_get, 0)
-#define SETTER(Fn, T, VT) ACCESSOR(Set, Fn, T, VT, const, check_set, 1)
-GETTER(Real, T_REAL, fmi2Real)
-GETTER(Integer, T_INTEGER, fmi2Integer)
-GETTER(Boolean, T_BOOLEAN, fmi2Boolean)
-GETTER(String, T_STRING, fmi2String)
-SETTER(Real, T_REAL, fmi2Real)
-SETTER(Integer, T_INTEGER, fmi2Integer)
-SETTER(Boolean, T_BOOLEAN, fmi2Boolean)
-SETTER(String, T_STRING, fmi2String)
+#define FMI2_TYPES(X) X(Real, T_REAL) X(Integer, T_INTEGER) X(Boolean, T_BOOLEAN) X(String, T_STRING)
+#define GETTER(Fn, T) ACCESSOR(Get, Fn, T, fmi2##Fn, , check_get, 0)
+#define SETTER(Fn, T) ACCESSOR(Set, Fn, T, fmi2##Fn, const, check_set, 1)
+FMI2_TYPES(GETTER)
+FMI2_TYPES(SETTER)
 
 /* ------------------------------------------------------------------ FMU state */
 static GuardFMUstate *as_state(fmi2FMUstate s) {
@@ -544,6 +539,13 @@ static int capable(Guard *g, int flag, const char *fname, const char *attribute)
 }
 #define check_can_get_set(g, fname) capable(g, GUARD_CAN_GET_AND_SET_FMU_STATE, fname, "canGetAndSetFMUstate")
 #define check_can_serialize(g, fname) capable(g, GUARD_CAN_SERIALIZE_FMU_STATE, fname, "canSerializeFMUstate")
+
+/* the wrapper of an FMU state that holds an inner state, else NULL after the rejection */
+static GuardFMUstate *valid_state(Guard *g, const char *fname, fmi2FMUstate s) {
+    GuardFMUstate *w = as_state(s);
+    if (w == NULL || w->inner == NULL) reject(g, "%s: FMUstate is not a valid state of this FMU", fname);
+    return w != NULL && w->inner != NULL ? w : NULL;
+}
 
 /* Free an inner FMU state on the guard's own account (one being replaced, or one the host never got):
  * its status counts like that of any inner call, and after fmi2Fatal nothing reaches the inner library
@@ -609,9 +611,7 @@ FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     ENTER(SetFMUstate);
     if (!check_can_get_set(g, "fmi2SetFMUstate")) return fmi2Error;
     if (FMUstate == NULL) return reject(g, "fmi2SetFMUstate: FMUstate is NULL");
-    w = as_state(FMUstate);
-    if (w == NULL || w->inner == NULL)
-        return reject(g, "fmi2SetFMUstate: FMUstate is not a valid state of this FMU");
+    if ((w = valid_state(g, "fmi2SetFMUstate", FMUstate)) == NULL) return fmi2Error;
     BEGIN_INNER(g);
     r = finish(g, "fmi2SetFMUstate", g_api.SetFMUstate(g->inner, w->inner), 0);
     if (r <= fmi2Warning) g->core.state = w->state;
@@ -659,9 +659,7 @@ FMI2_Export fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate 
     ENTER(SerializedFMUstateSize);
     if (!check_can_serialize(g, "fmi2SerializedFMUstateSize")) return fmi2Error;
     if (size == NULL) return reject(g, "fmi2SerializedFMUstateSize: size is NULL");
-    w = as_state(FMUstate);
-    if (w == NULL || w->inner == NULL)
-        return reject(g, "fmi2SerializedFMUstateSize: FMUstate is not a valid state of this FMU");
+    if ((w = valid_state(g, "fmi2SerializedFMUstateSize", FMUstate)) == NULL) return fmi2Error;
     BEGIN_INNER(g);
     r = finish(g, "fmi2SerializedFMUstateSize",
                g_api.SerializedFMUstateSize(g->inner, w->inner, &inner_size), 0);
@@ -679,9 +677,7 @@ FMI2_Export fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUst
     fmi2Status r;
     ENTER(SerializeFMUstate);
     if (!check_can_serialize(g, "fmi2SerializeFMUstate")) return fmi2Error;
-    w = as_state(FMUstate);
-    if (w == NULL || w->inner == NULL)
-        return reject(g, "fmi2SerializeFMUstate: FMUstate is not a valid state of this FMU");
+    if ((w = valid_state(g, "fmi2SerializeFMUstate", FMUstate)) == NULL) return fmi2Error;
     if (serializedState == NULL) return reject(g, "fmi2SerializeFMUstate: serializedState is NULL");
     if (size < SER_HEADER + SER_TRAILER)
         return reject(g, "fmi2SerializeFMUstate: size %lu is too small", (unsigned long)size);

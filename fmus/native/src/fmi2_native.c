@@ -119,16 +119,18 @@ static fmi2Status native_SetString(fmi2Component c, const fmi2ValueReference vr[
 }
 
 /* ---- FMU state: a copy of the slave's struct ------------------------------------------------ */
+/* a new snapshot in *state, or fmi2Error (logged) */
+static fmi2Status new_snapshot(Inner *in, const char *out_of_memory, fmi2FMUstate *state) {
+    *state = malloc(sizeof(SlaveSnapshot));
+    if (*state != NULL) return fmi2OK;
+    slave_log(in->slave, HS_ERROR, out_of_memory);
+    return fmi2Error;
+}
+
 static fmi2Status native_GetFMUstate(fmi2Component c, fmi2FMUstate *state) {
-    SlaveSnapshot *snap;
     INNER(c);
-    snap = (SlaveSnapshot *)malloc(sizeof *snap);
-    if (snap == NULL) {
-        slave_log(in->slave, HS_ERROR, "fmi2GetFMUstate: out of memory");
-        return fmi2Error;
-    }
-    slave_snapshot(in->slave, snap);
-    *state = snap;
+    if (new_snapshot(in, "fmi2GetFMUstate: out of memory", state) != fmi2OK) return fmi2Error;
+    slave_snapshot(in->slave, (SlaveSnapshot *)*state);
     return fmi2OK;
 }
 
@@ -164,15 +166,9 @@ static fmi2Status native_SerializeFMUstate(fmi2Component c, fmi2FMUstate state, 
 
 static fmi2Status native_DeSerializeFMUstate(fmi2Component c, const fmi2Byte bytes[], size_t size,
                                               fmi2FMUstate *state) {
-    SlaveSnapshot *snap;
     INNER(c);
-    snap = (SlaveSnapshot *)malloc(sizeof *snap);
-    if (snap == NULL) {
-        slave_log(in->slave, HS_ERROR, "fmi2DeSerializeFMUstate: out of memory");
-        return fmi2Error;
-    }
-    slave_deserialize((const unsigned char *)bytes, size, snap);
-    *state = snap;
+    if (new_snapshot(in, "fmi2DeSerializeFMUstate: out of memory", state) != fmi2OK) return fmi2Error;
+    slave_deserialize((const unsigned char *)bytes, size, (SlaveSnapshot *)*state);
     return fmi2OK;
 }
 
@@ -184,20 +180,12 @@ static fmi2Status native_GetDirectionalDerivative(fmi2Component c, const fmi2Val
 #ifdef MODEL_DIRECTIONAL_DERIVATIVES
     {
         size_t i, j;
-        for (i = 0; i < nUnknown; i++) {
-            double sum = 0.0;
-            for (j = 0; j < nKnown; j++) {
-                double d;
-                if (model_directional_derivative(in->slave, vUnknown_ref[i], vKnown_ref[j], &d) != 0) {
-                    slave_log(in->slave, HS_ERROR, "fmi2GetDirectionalDerivative: the unknowns must be outputs "
-                                                   "and the knowns inputs");
-                    return fmi2Error;
-                }
-                sum += d * dvKnown[j];
-            }
-            dvUnknown[i] = sum;
-        }
-        return fmi2OK;
+        if (slave_directional_derivative(in->slave, (const uint32_t *)vUnknown_ref, nUnknown,
+                                         (const uint32_t *)vKnown_ref, nKnown, dvKnown, dvUnknown, &i, &j) == 0)
+            return fmi2OK;
+        slave_log(in->slave, HS_ERROR, "fmi2GetDirectionalDerivative: the unknowns must be outputs and the knowns "
+                                       "inputs");
+        return fmi2Error;
     }
 #else
     return unsupported(in, "fmi2GetDirectionalDerivative");

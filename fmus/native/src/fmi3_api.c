@@ -173,17 +173,17 @@ FMI3_Export fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean lo
     return fmi3OK;
 }
 
-static void no_instance(fmi3InstanceEnvironment env, fmi3LogMessageCallback log, const char *msg) {
+static fmi3Instance no_instance(fmi3InstanceEnvironment env, fmi3LogMessageCallback log, const char *msg) {
     if (log) log(env, fmi3Error, "logStatusError", msg);
+    return NULL;
 }
 
 FMI3_Export fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String instantiationToken,
                                                       fmi3String resourcePath, fmi3Boolean visible,
                                                       fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment,
                                                       fmi3LogMessageCallback logMessage) {
-    no_instance(instanceEnvironment, logMessage,
-                "fmi3InstantiateModelExchange: " MODEL_NAME " is a co-simulation FMU only");
-    return NULL;
+    return no_instance(instanceEnvironment, logMessage,
+                       "fmi3InstantiateModelExchange: " MODEL_NAME " is a co-simulation FMU only");
 }
 
 FMI3_Export fmi3Instance fmi3InstantiateScheduledExecution(
@@ -191,9 +191,8 @@ FMI3_Export fmi3Instance fmi3InstantiateScheduledExecution(
     fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment, fmi3LogMessageCallback logMessage,
     fmi3ClockUpdateCallback clockUpdate, fmi3LockPreemptionCallback lockPreemption,
     fmi3UnlockPreemptionCallback unlockPreemption) {
-    no_instance(instanceEnvironment, logMessage,
-                "fmi3InstantiateScheduledExecution: " MODEL_NAME " is a co-simulation FMU only");
-    return NULL;
+    return no_instance(instanceEnvironment, logMessage,
+                       "fmi3InstantiateScheduledExecution: " MODEL_NAME " is a co-simulation FMU only");
 }
 
 FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
@@ -204,34 +203,19 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
     fmi3IntermediateUpdateCallback intermediateUpdate) {
     Fmu3 *f;
     char buf[512];
-    if (instanceName == NULL || instanceName[0] == '\0') {
-        no_instance(instanceEnvironment, logMessage,
-                    "fmi3InstantiateCoSimulation: instanceName must be a non-empty string");
-        return NULL;
-    }
+#define REFUSE(msg) return no_instance(instanceEnvironment, logMessage, "fmi3InstantiateCoSimulation: " msg)
+    if (instanceName == NULL || instanceName[0] == '\0') REFUSE("instanceName must be a non-empty string");
     if (instantiationToken == NULL || strcmp(instantiationToken, MODEL_GUID) != 0) {
         snprintf(buf, sizeof buf, "fmi3InstantiateCoSimulation: instantiationToken mismatch: expected %s but got %.200s",
                  MODEL_GUID, instantiationToken ? instantiationToken : "NULL");
-        no_instance(instanceEnvironment, logMessage, buf);
-        return NULL;
+        return no_instance(instanceEnvironment, logMessage, buf);
     }
-    if (eventModeUsed) { /* FMI 3.0 section 4.3.1: only with hasEventMode = true, else an error */
-        no_instance(instanceEnvironment, logMessage,
-                    "fmi3InstantiateCoSimulation: eventModeUsed must be false: " MODEL_NAME " has no event mode "
-                    "(hasEventMode is false)");
-        return NULL;
-    }
-    if (nRequiredIntermediateVariables > 0 && requiredIntermediateVariables == NULL) {
-        no_instance(instanceEnvironment, logMessage,
-                    "fmi3InstantiateCoSimulation: requiredIntermediateVariables is NULL but "
-                    "nRequiredIntermediateVariables > 0");
-        return NULL;
-    }
+    /* FMI 3.0 section 4.3.1: only with hasEventMode = true, else an error */
+    if (eventModeUsed) REFUSE("eventModeUsed must be false: " MODEL_NAME " has no event mode (hasEventMode is false)");
+    if (nRequiredIntermediateVariables > 0 && requiredIntermediateVariables == NULL)
+        REFUSE("requiredIntermediateVariables is NULL but nRequiredIntermediateVariables > 0");
     f = (Fmu3 *)calloc(1, sizeof *f);
-    if (f == NULL) {
-        no_instance(instanceEnvironment, logMessage, "fmi3InstantiateCoSimulation: out of memory");
-        return NULL;
-    }
+    if (f == NULL) REFUSE("out of memory");
     f->magic = FMU3_MAGIC;
     f->env = instanceEnvironment;
     f->log = logMessage;
@@ -239,9 +223,9 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
     f->slave = slave_new(instanceName, from_slave, f);
     if (f->slave == NULL) {
         free(f);
-        no_instance(instanceEnvironment, logMessage, "fmi3InstantiateCoSimulation: out of memory");
-        return NULL;
+        REFUSE("out of memory");
     }
+#undef REFUSE
     /* Hosts such as fmusim ask for intermediate variables whatever the FMU declares.  With
      * providesIntermediateUpdate = false the callback is simply never called (as other exporters do). */
     if (nRequiredIntermediateVariables > 0)
@@ -345,24 +329,11 @@ static fmi3Status no_variables(fmi3Instance instance, const char *fname, unsigne
         return no_variables(instance, "fmi3" #Fn, #Fn[0] == 'G' ? M_GET : M_SET, valueReferences,         \
                             nValueReferences, values, nValues);                                            \
     }
-NO_VARIABLES_OF(GetFloat32, fmi3Float32, )
-NO_VARIABLES_OF(GetInt8, fmi3Int8, )
-NO_VARIABLES_OF(GetUInt8, fmi3UInt8, )
-NO_VARIABLES_OF(GetInt16, fmi3Int16, )
-NO_VARIABLES_OF(GetUInt16, fmi3UInt16, )
-NO_VARIABLES_OF(GetUInt32, fmi3UInt32, )
-NO_VARIABLES_OF(GetInt64, fmi3Int64, )
-NO_VARIABLES_OF(GetUInt64, fmi3UInt64, )
-NO_VARIABLES_OF(GetString, fmi3String, )
-NO_VARIABLES_OF(SetFloat32, fmi3Float32, const)
-NO_VARIABLES_OF(SetInt8, fmi3Int8, const)
-NO_VARIABLES_OF(SetUInt8, fmi3UInt8, const)
-NO_VARIABLES_OF(SetInt16, fmi3Int16, const)
-NO_VARIABLES_OF(SetUInt16, fmi3UInt16, const)
-NO_VARIABLES_OF(SetUInt32, fmi3UInt32, const)
-NO_VARIABLES_OF(SetInt64, fmi3Int64, const)
-NO_VARIABLES_OF(SetUInt64, fmi3UInt64, const)
-NO_VARIABLES_OF(SetString, fmi3String, const)
+#define FMI3_ABSENT_TYPES(X) X(Float32) X(Int8) X(UInt8) X(Int16) X(UInt16) X(UInt32) X(Int64) X(UInt64) X(String)
+#define NO_GET(T) NO_VARIABLES_OF(Get##T, fmi3##T, )
+#define NO_SET(T) NO_VARIABLES_OF(Set##T, fmi3##T, const)
+FMI3_ABSENT_TYPES(NO_GET)
+FMI3_ABSENT_TYPES(NO_SET)
 
 #define NO_BINARY(Fn, CONST)                                                                                \
     FMI3_Export fmi3Status fmi3##Fn(fmi3Instance instance, const fmi3ValueReference valueReferences[],         \
@@ -459,17 +430,9 @@ FMI3_Export fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const
             if (!isfinite(seed[j]))
                 return reject(f, "fmi3GetDirectionalDerivative: seed[%lu] must be finite but was %g", (unsigned long)j,
                               seed[j]);
-        for (i = 0; i < nUnknowns; i++) {
-            double sum = 0.0;
-            for (j = 0; j < nKnowns; j++) {
-                double d;
-                if (model_directional_derivative(f->slave, unknowns[i], knowns[j], &d) != 0)
-                    return reject(f, "fmi3GetDirectionalDerivative: unknown %u and known %u must be a Float64 output "
-                                     "and a Float64 input", (unsigned)unknowns[i], (unsigned)knowns[j]);
-                sum += d * seed[j];
-            }
-            sensitivity[i] = sum;
-        }
+        if (slave_directional_derivative(f->slave, unknowns, nUnknowns, knowns, nKnowns, seed, sensitivity, &i, &j))
+            return reject(f, "fmi3GetDirectionalDerivative: unknown %u and known %u must be a Float64 output "
+                             "and a Float64 input", (unsigned)unknowns[i], (unsigned)knowns[j]);
         return fmi3OK;
     }
 #else

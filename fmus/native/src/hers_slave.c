@@ -75,6 +75,25 @@ void model_init_hidden(ModelHidden *h) { h->none = 0; }
 int model_hidden_problem(const SlaveState *st, PyStr *why) { return (void)st, (void)why, 0; }
 #endif
 
+#ifdef MODEL_DIRECTIONAL_DERIVATIVES
+int slave_directional_derivative(const Slave *S, const uint32_t *unknowns, size_t nu, const uint32_t *knowns,
+                                 size_t nk, const double *seed, double *out, size_t *bad_i, size_t *bad_j) {
+    size_t i, j;
+    for (i = 0; i < nu; i++) {
+        double sum = 0.0, d;
+        for (j = 0; j < nk; j++) {
+            if (model_directional_derivative(S, unknowns[i], knowns[j], &d) != 0) {
+                *bad_i = i, *bad_j = j;
+                return -1;
+            }
+            sum += d * seed[j];
+        }
+        out[i] = sum;
+    }
+    return 0;
+}
+#endif
+
 /* ------------------------------------------------------------------------------ logging */
 void slave_log(Slave *S, int status, const char *message) {
     /* Fmi2Slave.log: category "logStatus<Status>", or "logAll" where no such category is declared */

@@ -78,6 +78,10 @@ int model_hidden_problem(const SlaveState *st, PyStr *why);
 #ifdef MODEL_DIRECTIONAL_DERIVATIVES
 /* d unknown / d known at the present point; returns 0, or -1 for a pair the model does not provide */
 int model_directional_derivative(const Slave *S, uint32_t unknown, uint32_t known, double *d);
+/* out[i] = sum over j of d unknowns[i] / d knowns[j] seed[j]; 0, or -1 with (*bad_i, *bad_j) the first pair the
+ * model does not provide */
+int slave_directional_derivative(const Slave *S, const uint32_t *unknowns, size_t nu, const uint32_t *knowns,
+                                 size_t nk, const double *seed, double *out, size_t *bad_i, size_t *bad_j);
 #endif
 
 /* ---- the slave ----------------------------------------------------------------------------- */
