@@ -21,9 +21,7 @@
 /* hers_fmu.errors: check_finite / check_positive / check_range (raise HersValueError) */
 static void unit_suffix(PyStr *m, const char *unit) {
     if (unit[0]) {
-        ps_cat(m, " (");
-        ps_cat(m, unit);
-        ps_cat(m, ")");
+        PS_CATS(m, " (", unit, ")");
     }
 }
 
@@ -31,8 +29,7 @@ static int check_finite(const char *name, double x, const char *unit, PyErr *e) 
     PyStr m;
     if (isfinite(x)) return 0;
     m = py_raise(e, PY_HERS_VALUE_ERROR);
-    ps_cat(&m, name);
-    ps_cat(&m, " must be finite but was ");
+    PS_CATS(&m, name, " must be finite but was ");
     ps_repr(&m, x);
     unit_suffix(&m, unit);
     return -1;
@@ -43,8 +40,7 @@ static int check_positive(const char *name, double x, const char *unit, PyErr *e
     if (check_finite(name, x, unit, e)) return -1;
     if (x > 0.0) return 0;
     m = py_raise(e, PY_HERS_VALUE_ERROR);
-    ps_cat(&m, name);
-    ps_cat(&m, " must be > 0 but was ");
+    PS_CATS(&m, name, " must be > 0 but was ");
     ps_repr(&m, x);
     unit_suffix(&m, unit);
     return -1;
@@ -55,8 +51,7 @@ static int check_range(const char *name, double x, double lo, double hi, const c
     if (check_finite(name, x, unit, e)) return -1;
     if (lo <= x && x <= hi) return 0;
     m = py_raise(e, PY_HERS_VALUE_ERROR);
-    ps_cat(&m, name);
-    ps_cat(&m, " must be in [");
+    PS_CATS(&m, name, " must be in [");
     ps_repr(&m, lo);
     ps_cat(&m, ", ");
     ps_repr(&m, hi);
@@ -107,9 +102,7 @@ static int hesa_init(Hesa *p, const Slave *S, PyErr *e) {
         double big = al > 1.0 ? al : 1.0; /* max(1.0, abs(lin)) */
         if (fabs(quad - lin) > 1e-3 * big) {
             m = py_raise(e, PY_HERS_VALUE_ERROR);
-            ps_cat(&m, "Eq. 19 fit must be continuous at the ");
-            ps_cat(&m, side_name[i]);
-            ps_cat(&m, " edge vd = ");
+            PS_CATS(&m, "Eq. 19 fit must be continuous at the ", side_name[i], " edge vd = ");
             ps_repr(&m, vb);
             ps_cat(&m, " m/s: quadratic gives ");
             ps_repr(&m, quad);

@@ -205,8 +205,7 @@ int model_step(Slave *S, double t, double h, PyErr *e) {
         char buf[HERS_MSG_MAX];
         PyStr m;
         ps_init(&m, buf, sizeof buf);
-        ps_cat(&m, S->name);
-        ps_cat(&m, ": state became non-finite in doStep(");
+        PS_CATS(&m, S->name, ": state became non-finite in doStep(");
         ps_repr(&m, t);
         ps_cat(&m, ", ");
         ps_repr(&m, h);

@@ -40,8 +40,7 @@ static fmi2Status unsupported(Inner *in, const char *what) {
     char buf[160];
     PyStr m;
     ps_init(&m, buf, sizeof buf);
-    ps_cat(&m, "FMI function not supported: ");
-    ps_cat(&m, what);
+    PS_CATS(&m, "FMI function not supported: ", what);
     slave_log(in->slave, HS_ERROR, buf);
     return fmi2Error;
 }

@@ -160,8 +160,7 @@ static int nonfinite_outputs(const Slave *S, PyStr *out) {
         x = *creal_at(&S->s.v, v);
         if (isfinite(x)) continue;
         if (bad++) ps_cat(out, ", ");
-        ps_cat(out, v->name);
-        ps_cat(out, " = ");
+        PS_CATS(out, v->name, " = ");
         ps_repr(out, x);
     }
     return bad;
@@ -183,17 +182,14 @@ int slave_exit_initialization(Slave *S) {
     memcpy(&kept, &S->s.v, sizeof kept);
     e.kind = PY_NO_ERROR;
     ps_init(&why, buf, sizeof buf);
-    ps_cat(&why, S->name);
-    ps_cat(&why, ": ");
+    PS_CATS(&why, S->name, ": ");
     if (model_configure(S, &e) == 0 && model_update_outputs(S, &e) == 0) {
         ps_init(&b, bad, sizeof bad);
         if (!nonfinite_outputs(S, &b)) {
             S->s.ready = 1;
             return HS_OK;
         }
-        ps_cat(&why, "the start values give non-finite outputs (");
-        ps_cat(&why, bad);
-        ps_cat(&why, ")");
+        PS_CATS(&why, "the start values give non-finite outputs (", bad, ")");
     } else if (e.kind == PY_HERS_VALUE_ERROR) {
         ps_cat(&why, e.msg);
     } else { /* never let an exception reach pythonfmu */
@@ -206,8 +202,7 @@ int slave_exit_initialization(Slave *S) {
 }
 
 static void step_prefix(Slave *S, PyStr *m, double t, double h) {
-    ps_cat(m, S->name);
-    ps_cat(m, ": doStep(");
+    PS_CATS(m, S->name, ": doStep(");
     ps_repr(m, t);
     ps_cat(m, ", ");
     ps_repr(m, h);
@@ -224,9 +219,7 @@ int slave_do_step(Slave *S, double t, double h) {
     ps_init(&m, buf, sizeof buf);
     /* a non-finite time or a step <= 0 the shells refuse before (core_check_step) */
     if (!S->s.ready) {
-        ps_cat(&m, S->name);
-        ps_cat(&m, ": cannot step: ");
-        ps_cat(&m, S->s.why_not);
+        PS_CATS(&m, S->name, ": cannot step: ", S->s.why_not);
         slave_log(S, HS_ERROR, buf);
         return 0;
     }
@@ -235,17 +228,14 @@ int slave_do_step(Slave *S, double t, double h) {
     ok = model_step(S, t, h, &e);
     if (ok < 0) {
         step_prefix(S, &m, t, h);
-        ps_cat(&m, "failed: ");
-        ps_cat(&m, e.msg);
+        PS_CATS(&m, "failed: ", e.msg);
         slave_log(S, HS_DISCARD, buf);
         ok = 0;
     } else if (ok) {
         ps_init(&b, bad, sizeof bad);
         if (nonfinite_outputs(S, &b)) {
             step_prefix(S, &m, t, h);
-            ps_cat(&m, "discarded: non-finite outputs (");
-            ps_cat(&m, bad);
-            ps_cat(&m, ")");
+            PS_CATS(&m, "discarded: non-finite outputs (", bad, ")");
             slave_log(S, HS_DISCARD, buf);
             ok = 0;
         }
@@ -312,29 +302,23 @@ static int state_problem(const SlaveState *st, PyStr *why) {
         if (v->type == HV_REAL) {
             double x = *creal_at(&st->v, v);
             if (!isfinite(x)) {
-                ps_cat(why, "the FMU state holds an invalid Real value for ");
-                ps_cat(why, v->name);
-                ps_cat(why, ": ");
+                PS_CATS(why, "the FMU state holds an invalid Real value for ", v->name, ": ");
                 ps_repr(why, x);
                 return 1;
             }
             if (v->causality != HC_OUTPUT && slave_check_real(v, x, &m)) {
-                ps_cat(why, "the FMU state holds an invalid value: ");
-                ps_cat(why, buf);
+                PS_CATS(why, "the FMU state holds an invalid value: ", buf);
                 return 1;
             }
         } else {
             int32_t x = *cint_at(&st->v, v);
             if (v->type == HV_BOOLEAN && x != 0 && x != 1) {
-                ps_cat(why, "the FMU state holds an invalid Boolean value for ");
-                ps_cat(why, v->name);
-                ps_cat(why, ": ");
+                PS_CATS(why, "the FMU state holds an invalid Boolean value for ", v->name, ": ");
                 ps_long(why, x);
                 return 1;
             }
             if (v->type == HV_INTEGER && v->causality != HC_OUTPUT && slave_check_integer(v, x, &m)) {
-                ps_cat(why, "the FMU state holds an invalid value: ");
-                ps_cat(why, buf);
+                PS_CATS(why, "the FMU state holds an invalid value: ", buf);
                 return 1;
             }
         }
@@ -354,10 +338,7 @@ int slave_restore(Slave *S, const SlaveSnapshot *snap, const char *fname) {
     PyStr m;
     PyErr e;
     ps_init(&m, buf, sizeof buf);
-    ps_cat(&m, S->name);
-    ps_cat(&m, ": ");
-    ps_cat(&m, fname);
-    ps_cat(&m, " refused: ");
+    PS_CATS(&m, S->name, ": ", fname, " refused: ");
     if (snap == NULL || snap->magic != SLAVE_SNAPSHOT_MAGIC) {
         ps_cat(&m, "not an FMU state of " MODEL_NAME);
         slave_log(S, HS_ERROR, buf);

@@ -35,6 +35,9 @@ void ps_catn(PyStr *s, const char *text, size_t n) {
 }
 
 void ps_cat(PyStr *s, const char *text) { ps_catn(s, text, strlen(text)); }
+void ps_cats(PyStr *s, const char *const *texts) {
+    while (*texts != NULL) ps_cat(s, *texts++);
+}
 
 /* Digits d[0..n-1] (no leading zero) and exponent e: x = d[0].d[1]... * 10^e.  Writes "%.*e" form. */
 static void to_e_string(const char *d, int n, int e, int negative, char *out, size_t cap) {

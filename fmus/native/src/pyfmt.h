@@ -23,6 +23,9 @@ typedef struct {
 void ps_init(PyStr *s, char *buf, size_t cap);
 void ps_cat(PyStr *s, const char *text);
 void ps_catn(PyStr *s, const char *text, size_t n);
+/* PS_CATS(s, a, b, ...): the texts one after the other */
+#define PS_CATS(s, ...) ps_cats((s), (const char *const[]){__VA_ARGS__, NULL})
+void ps_cats(PyStr *s, const char *const *texts);
 /* repr(x) of a Python float */
 void ps_repr(PyStr *s, double x);
 /* str(n) of a Python int */
