@@ -178,22 +178,18 @@ static fmi3Instance no_instance(fmi3InstanceEnvironment env, fmi3LogMessageCallb
     return NULL;
 }
 
-FMI3_Export fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String instantiationToken,
-                                                      fmi3String resourcePath, fmi3Boolean visible,
-                                                      fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment,
-                                                      fmi3LogMessageCallback logMessage) {
-    return no_instance(instanceEnvironment, logMessage,
-                       "fmi3InstantiateModelExchange: " MODEL_NAME " is a co-simulation FMU only");
-}
-
-FMI3_Export fmi3Instance fmi3InstantiateScheduledExecution(
-    fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath, fmi3Boolean visible,
-    fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment, fmi3LogMessageCallback logMessage,
-    fmi3ClockUpdateCallback clockUpdate, fmi3LockPreemptionCallback lockPreemption,
-    fmi3UnlockPreemptionCallback unlockPreemption) {
-    return no_instance(instanceEnvironment, logMessage,
-                       "fmi3InstantiateScheduledExecution: " MODEL_NAME " is a co-simulation FMU only");
-}
+/* the other interface types: refused (`more`, the arguments beyond the common ones, starts with a comma) */
+#define CO_SIMULATION_ONLY(Kind, more)                                                                             \
+    FMI3_Export fmi3Instance fmi3Instantiate##Kind(                                                                \
+        fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath, fmi3Boolean visible,     \
+        fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment, fmi3LogMessageCallback logMessage more) { \
+        return no_instance(instanceEnvironment, logMessage,                                                        \
+                           "fmi3Instantiate" #Kind ": " MODEL_NAME " is a co-simulation FMU only");                \
+    }
+#define SCHEDULED_MORE , fmi3ClockUpdateCallback clockUpdate, fmi3LockPreemptionCallback lockPreemption, \
+                         fmi3UnlockPreemptionCallback unlockPreemption
+CO_SIMULATION_ONLY(ModelExchange, )
+CO_SIMULATION_ONLY(ScheduledExecution, SCHEDULED_MORE)
 
 FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
     fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath, fmi3Boolean visible,
