@@ -737,9 +737,9 @@ FMI2_Export fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                                     fmi2Real dvUnknown[]) {
     size_t i;
     ENTER(GetDirectionalDerivative);
-    if (!GUARD_PROVIDES_DIRECTIONAL_DERIVATIVE)
-        return reject(g, "fmi2GetDirectionalDerivative is not supported (providesDirectionalDerivative "
-                         "is false in modelDescription.xml)");
+    if (!capable(g, GUARD_PROVIDES_DIRECTIONAL_DERIVATIVE, "fmi2GetDirectionalDerivative",
+                 "providesDirectionalDerivative"))
+        return fmi2Error;
     if ((nUnknown > 0 && (vUnknown_ref == NULL || dvUnknown == NULL)) ||
         (nKnown > 0 && (vKnown_ref == NULL || dvKnown == NULL)))
         return reject(g, "fmi2GetDirectionalDerivative: NULL array argument");
@@ -764,9 +764,8 @@ FMI2_Export fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2Va
                                                    const fmi2Real value[]) {
     size_t i;
     ENTER(SetRealInputDerivatives);
-    if (!GUARD_CAN_INTERPOLATE_INPUTS)
-        return reject(g, "fmi2SetRealInputDerivatives is not supported (canInterpolateInputs is false "
-                         "in modelDescription.xml)");
+    if (!capable(g, GUARD_CAN_INTERPOLATE_INPUTS, "fmi2SetRealInputDerivatives", "canInterpolateInputs"))
+        return fmi2Error;
     if (nvr == 0) return fmi2OK;
     if (vr == NULL || order == NULL || value == NULL)
         return reject(g, "fmi2SetRealInputDerivatives: NULL array argument");
