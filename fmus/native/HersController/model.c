@@ -21,9 +21,7 @@
 /* hers_fmu.errors: check_finite / check_positive / check_range (raise HersValueError) */
 static void unit_suffix(PyStr *m, const char *unit) {
     if (unit[0]) {
-        ps_cat(m, " (");
-        ps_cat(m, unit);
-        ps_cat(m, ")");
+        PS_CATS(m, " (", unit, ")");
     }
 }
 
@@ -31,8 +29,7 @@ static int check_finite(const char *name, double x, const char *unit, PyErr *e) 
     PyStr m;
     if (isfinite(x)) return 0;
     m = py_raise(e, PY_HERS_VALUE_ERROR);
-    ps_cat(&m, name);
-    ps_cat(&m, " must be finite but was ");
+    PS_CATS(&m, name, " must be finite but was ");
     ps_repr(&m, x);
     unit_suffix(&m, unit);
     return -1;
@@ -43,8 +40,7 @@ static int check_positive(const char *name, double x, const char *unit, PyErr *e
     if (check_finite(name, x, unit, e)) return -1;
     if (x > 0.0) return 0;
     m = py_raise(e, PY_HERS_VALUE_ERROR);
-    ps_cat(&m, name);
-    ps_cat(&m, " must be > 0 but was ");
+    PS_CATS(&m, name, " must be > 0 but was ");
     ps_repr(&m, x);
     unit_suffix(&m, unit);
     return -1;
@@ -55,8 +51,7 @@ static int check_range(const char *name, double x, double lo, double hi, const c
     if (check_finite(name, x, unit, e)) return -1;
     if (lo <= x && x <= hi) return 0;
     m = py_raise(e, PY_HERS_VALUE_ERROR);
-    ps_cat(&m, name);
-    ps_cat(&m, " must be in [");
+    PS_CATS(&m, name, " must be in [");
     ps_repr(&m, lo);
     ps_cat(&m, ", ");
     ps_repr(&m, hi);
@@ -107,9 +102,7 @@ static int hesa_init(Hesa *p, const Slave *S, PyErr *e) {
         double big = al > 1.0 ? al : 1.0; /* max(1.0, abs(lin)) */
         if (fabs(quad - lin) > 1e-3 * big) {
             m = py_raise(e, PY_HERS_VALUE_ERROR);
-            ps_cat(&m, "Eq. 19 fit must be continuous at the ");
-            ps_cat(&m, side_name[i]);
-            ps_cat(&m, " edge vd = ");
+            PS_CATS(&m, "Eq. 19 fit must be continuous at the ", side_name[i], " edge vd = ");
             ps_repr(&m, vb);
             ps_cat(&m, " m/s: quadratic gives ");
             ps_repr(&m, quad);
@@ -425,6 +418,16 @@ static double *table_F(ModelVariables *v, int j) { return (double *)(void *)((ch
 static double *table_vd(ModelVariables *v, int j) { return (double *)(void *)((char *)v + SEQ_fv_vd[j]); }
 
 /* a damper model: the outputs for the present inputs (HersController.update_outputs) */
+/* the measurement the law sees: the plant's outputs, the tire deflection from the tire force */
+static int measure(const ModelVariables *v, Measurement *m, PyErr *e) {
+    m->fd = v->fd;
+    m->vd = v->vd;
+    m->z2dot = v->z2dot;
+    m->z1dot = v->z1dot;
+    m->z2ddot = v->z2ddot;
+    return py_div(v->F_tire, v->k_t, &m->tire_defl, e);
+}
+
 typedef int Damper(Slave *S, PyErr *e);
 
 /* damper = hesa: the law picks the current, the HESA gives the force */
@@ -436,12 +439,7 @@ static int mode_hesa(Slave *S, PyErr *e) {
     double current, vd, f, slope;
     Gen g;
     int j;
-    m.fd = v->fd;
-    m.vd = v->vd;
-    m.z2dot = v->z2dot;
-    m.z1dot = v->z1dot;
-    m.z2ddot = v->z2ddot;
-    if (py_div(v->F_tire, v->k_t, &m.tire_defl, e)) return -1;
+    if (measure(v, &m, e)) return -1;
     if (command_current(d, &m, &current, e)) return -1;
     vd = m.vd;
     f = damper_force(vd, current, hp);
@@ -488,12 +486,7 @@ static int mode_ideal(Slave *S, PyErr *e) {
     Demand dm;
     double vd, f, c;
     int j;
-    m.fd = v->fd;
-    m.vd = v->vd;
-    m.z2dot = v->z2dot;
-    m.z1dot = v->z1dot;
-    m.z2ddot = v->z2ddot;
-    if (py_div(v->F_tire, v->k_t, &m.tire_defl, e)) return -1;
+    if (measure(v, &m, e)) return -1;
     if (demand(d->law_ideal, d, &m, &dm, e)) return -1;
     vd = m.vd;
     ideal_force(dm, vd, d->ctrl.I_max, &d->ideal, &f, &c);
@@ -513,14 +506,6 @@ static int mode_ideal(Slave *S, PyErr *e) {
 static Damper *const DAMPERS[] = {[damper_hesa] = mode_hesa, [damper_linear] = mode_linear,
                                   [damper_ideal] = mode_ideal};
 typedef char every_damper_has_c_code[sizeof DAMPERS / sizeof DAMPERS[0] == N_damper ? 1 : -1];
-
-void model_init_hidden(ModelHidden *h) { h->none = 0; }
-
-int model_hidden_problem(const SlaveState *st, PyStr *why) {
-    (void)st;
-    (void)why;
-    return 0;
-}
 
 /* HersController.configure */
 int model_configure(Slave *S, PyErr *e) {

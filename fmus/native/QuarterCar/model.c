@@ -93,14 +93,6 @@ static void publish(ModelVariables *v, const double x[4], double a2, double a1, 
     v->F_tire = v->k_t * (x[2] - q);
 }
 
-void model_init_hidden(ModelHidden *h) { h->none = 0; }
-
-int model_hidden_problem(const SlaveState *st, PyStr *why) {
-    (void)st;
-    (void)why;
-    return 0;
-}
-
 /* QuarterCar.configure: values_of(QuarterCarParams) */
 int model_configure(Slave *S, PyErr *e) {
     ModelDerived *p = &S->s.d;
@@ -213,8 +205,7 @@ int model_step(Slave *S, double t, double h, PyErr *e) {
         char buf[HERS_MSG_MAX];
         PyStr m;
         ps_init(&m, buf, sizeof buf);
-        ps_cat(&m, S->name);
-        ps_cat(&m, ": state became non-finite in doStep(");
+        PS_CATS(&m, S->name, ": state became non-finite in doStep(");
         ps_repr(&m, t);
         ps_cat(&m, ", ");
         ps_repr(&m, h);

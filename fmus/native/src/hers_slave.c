@@ -9,23 +9,13 @@
 #include <string.h>
 
 /* ------------------------------------------------------------------------------ variables */
-const HersVar *slave_var(uint32_t vr) {
-    /* pythonfmu numbers the variables 0..n-1 in declaration order */
-    return vr < MODEL_N_VARIABLES ? &MODEL_VARIABLES[vr] : NULL;
-}
-
-static double *real_at(ModelVariables *v, const HersVar *var) {
-    return (double *)(void *)((char *)v + var->offset);
-}
-static const double *creal_at(const ModelVariables *v, const HersVar *var) {
-    return (const double *)(const void *)((const char *)v + var->offset);
-}
-static int32_t *int_at(ModelVariables *v, const HersVar *var) {
-    return (int32_t *)(void *)((char *)v + var->offset);
-}
-static const int32_t *cint_at(const ModelVariables *v, const HersVar *var) {
-    return (const int32_t *)(const void *)((const char *)v + var->offset);
-}
+/* the field of variable `var` in the struct at `v`, of type T (CT the const one) */
+#define AT(T, v, var) ((T *)(void *)((char *)(v) + (var)->offset))
+#define CAT(T, v, var) ((const T *)(const void *)((const char *)(v) + (var)->offset))
+#define real_at(v, var) AT(double, v, var)
+#define creal_at(v, var) CAT(double, v, var)
+#define int_at(v, var) AT(int32_t, v, var)
+#define cint_at(v, var) CAT(int32_t, v, var)
 
 static void template_msg(PyStr *msg, const char *const tpl[2], double x) {
     ps_cat(msg, tpl[0]);
@@ -80,6 +70,30 @@ int slave_check_fields(const Slave *S, const uint32_t *vrs, int n, PyErr *e) {
     return 0;
 }
 
+#ifdef MODEL_NO_HIDDEN /* the hidden-state hooks of a model without hidden state */
+void model_init_hidden(ModelHidden *h) { h->none = 0; }
+int model_hidden_problem(const SlaveState *st, PyStr *why) { return (void)st, (void)why, 0; }
+#endif
+
+#ifdef MODEL_DIRECTIONAL_DERIVATIVES
+int slave_directional_derivative(const Slave *S, const uint32_t *unknowns, size_t nu, const uint32_t *knowns,
+                                 size_t nk, const double *seed, double *out, size_t *bad_i, size_t *bad_j) {
+    size_t i, j;
+    for (i = 0; i < nu; i++) {
+        double sum = 0.0, d;
+        for (j = 0; j < nk; j++) {
+            if (model_directional_derivative(S, unknowns[i], knowns[j], &d) != 0) {
+                *bad_i = i, *bad_j = j;
+                return -1;
+            }
+            sum += d * seed[j];
+        }
+        out[i] = sum;
+    }
+    return 0;
+}
+#endif
+
 /* ------------------------------------------------------------------------------ logging */
 void slave_log(Slave *S, int status, const char *message) {
     /* Fmi2Slave.log: category "logStatus<Status>", or "logAll" where no such category is declared */
@@ -88,16 +102,6 @@ void slave_log(Slave *S, int status, const char *message) {
     int k = status < 0 ? 0 : (status > 4 ? 4 : status);
     if (status > S->worst) S->worst = status;
     if (S->log) S->log(S->log_env, status, category[k], message);
-}
-
-void slave_log_prefixed(Slave *S, int status, const char *text) {
-    char buf[HERS_MSG_MAX];
-    PyStr m;
-    ps_init(&m, buf, sizeof buf);
-    ps_cat(&m, S->name);
-    ps_cat(&m, ": ");
-    ps_cat(&m, text);
-    slave_log(S, status, buf);
 }
 
 /* ------------------------------------------------------------------------------ life cycle */
@@ -156,8 +160,7 @@ static int nonfinite_outputs(const Slave *S, PyStr *out) {
         x = *creal_at(&S->s.v, v);
         if (isfinite(x)) continue;
         if (bad++) ps_cat(out, ", ");
-        ps_cat(out, v->name);
-        ps_cat(out, " = ");
+        PS_CATS(out, v->name, " = ");
         ps_repr(out, x);
     }
     return bad;
@@ -179,17 +182,14 @@ int slave_exit_initialization(Slave *S) {
     memcpy(&kept, &S->s.v, sizeof kept);
     e.kind = PY_NO_ERROR;
     ps_init(&why, buf, sizeof buf);
-    ps_cat(&why, S->name);
-    ps_cat(&why, ": ");
+    PS_CATS(&why, S->name, ": ");
     if (model_configure(S, &e) == 0 && model_update_outputs(S, &e) == 0) {
         ps_init(&b, bad, sizeof bad);
         if (!nonfinite_outputs(S, &b)) {
             S->s.ready = 1;
             return HS_OK;
         }
-        ps_cat(&why, "the start values give non-finite outputs (");
-        ps_cat(&why, bad);
-        ps_cat(&why, ")");
+        PS_CATS(&why, "the start values give non-finite outputs (", bad, ")");
     } else if (e.kind == PY_HERS_VALUE_ERROR) {
         ps_cat(&why, e.msg);
     } else { /* never let an exception reach pythonfmu */
@@ -202,8 +202,7 @@ int slave_exit_initialization(Slave *S) {
 }
 
 static void step_prefix(Slave *S, PyStr *m, double t, double h) {
-    ps_cat(m, S->name);
-    ps_cat(m, ": doStep(");
+    PS_CATS(m, S->name, ": doStep(");
     ps_repr(m, t);
     ps_cat(m, ", ");
     ps_repr(m, h);
@@ -218,26 +217,9 @@ int slave_do_step(Slave *S, double t, double h) {
     PyStr m, b;
     int ok;
     ps_init(&m, buf, sizeof buf);
-    if (!(h > 0.0 && isfinite(h))) {
-        ps_cat(&m, S->name);
-        ps_cat(&m, ": communicationStepSize must be > 0 but was ");
-        ps_repr(&m, h);
-        ps_cat(&m, " (s)");
-        slave_log(S, HS_ERROR, buf);
-        return 0;
-    }
-    if (!isfinite(t)) {
-        ps_cat(&m, S->name);
-        ps_cat(&m, ": currentCommunicationPoint must be finite but was ");
-        ps_repr(&m, t);
-        ps_cat(&m, " (s)");
-        slave_log(S, HS_ERROR, buf);
-        return 0;
-    }
+    /* a non-finite time or a step <= 0 the shells refuse before (core_check_step) */
     if (!S->s.ready) {
-        ps_cat(&m, S->name);
-        ps_cat(&m, ": cannot step: ");
-        ps_cat(&m, S->s.why_not);
+        PS_CATS(&m, S->name, ": cannot step: ", S->s.why_not);
         slave_log(S, HS_ERROR, buf);
         return 0;
     }
@@ -246,17 +228,14 @@ int slave_do_step(Slave *S, double t, double h) {
     ok = model_step(S, t, h, &e);
     if (ok < 0) {
         step_prefix(S, &m, t, h);
-        ps_cat(&m, "failed: ");
-        ps_cat(&m, e.msg);
+        PS_CATS(&m, "failed: ", e.msg);
         slave_log(S, HS_DISCARD, buf);
         ok = 0;
     } else if (ok) {
         ps_init(&b, bad, sizeof bad);
         if (nonfinite_outputs(S, &b)) {
             step_prefix(S, &m, t, h);
-            ps_cat(&m, "discarded: non-finite outputs (");
-            ps_cat(&m, bad);
-            ps_cat(&m, ")");
+            PS_CATS(&m, "discarded: non-finite outputs (", bad, ")");
             slave_log(S, HS_DISCARD, buf);
             ok = 0;
         }
@@ -266,48 +245,43 @@ int slave_do_step(Slave *S, double t, double h) {
 }
 
 /* ------------------------------------------------------------------------------ get / set */
-void slave_set_real(Slave *S, uint32_t vr, double x) {
-    const HersVar *v = slave_var(vr);
+/* HersSlave.check passes (slave_check_real would give no message): the setters' fast path */
+static int real_ok(const HersVar *v, double x) {
+    return isfinite(x) && !(v->positive && !(x > 0.0)) && !((v->has_lo && x < v->lo) || (v->has_hi && x > v->hi));
+}
+
+/* the message of a refused value, logged (the buffer is only on the stack when a value is refused) */
+static void refuse(Slave *S, const HersVar *v, double x, long long ix) {
     char buf[HERS_MSG_MAX];
     PyStr m;
-    if (v == NULL || v->type != HV_REAL) return;
-    if (v->causality == HC_OUTPUT) { /* pythonfmu's plain setattr, used by state restore only */
-        *real_at(&S->s.v, v) = x;
-        return;
-    }
     ps_init(&m, buf, sizeof buf);
-    if (slave_check_real(v, x, &m))
-        slave_log(S, HS_ERROR, buf);
-    else
-        *real_at(&S->s.v, v) = x;
+    if (v->type == HV_REAL) slave_check_real(v, x, &m);
+    else slave_check_integer(v, ix, &m);
+    slave_log(S, HS_ERROR, buf);
+}
+
+void slave_set_real(Slave *S, uint32_t vr, double x) {
+    const HersVar *v = slave_var(vr);
+    if (v == NULL || v->type != HV_REAL) return;
+    /* an output: pythonfmu's plain setattr, used by state restore only */
+    if (v->causality == HC_OUTPUT || real_ok(v, x)) *real_at(&S->s.v, v) = x;
+    else refuse(S, v, x, 0);
 }
 
 void slave_set_integer(Slave *S, uint32_t vr, int32_t x) {
     const HersVar *v = slave_var(vr);
-    char buf[HERS_MSG_MAX];
+    char scratch[8];
     PyStr m;
     if (v == NULL || v->type != HV_INTEGER) return;
-    ps_init(&m, buf, sizeof buf);
-    if (v->causality != HC_OUTPUT && slave_check_integer(v, x, &m))
-        slave_log(S, HS_ERROR, buf);
-    else
-        *int_at(&S->s.v, v) = x;
+    ps_init(&m, scratch, sizeof scratch);
+    if (v->causality != HC_OUTPUT && slave_check_integer(v, x, &m)) refuse(S, v, 0.0, x);
+    else *int_at(&S->s.v, v) = x;
 }
 
 void slave_set_boolean(Slave *S, uint32_t vr, int32_t x) {
     const HersVar *v = slave_var(vr);
     if (v == NULL || v->type != HV_BOOLEAN) return;
     *int_at(&S->s.v, v) = x != 0; /* pythonfmu: PyBool_FromLong */
-}
-
-double slave_get_real(const Slave *S, uint32_t vr) {
-    const HersVar *v = slave_var(vr);
-    return (v != NULL && v->type == HV_REAL) ? *creal_at(&S->s.v, v) : 0.0;
-}
-
-int32_t slave_get_int(const Slave *S, uint32_t vr) {
-    const HersVar *v = slave_var(vr);
-    return (v != NULL && v->type != HV_REAL) ? *cint_at(&S->s.v, v) : 0;
 }
 
 /* ------------------------------------------------------------------------------ FMU state */
@@ -328,29 +302,23 @@ static int state_problem(const SlaveState *st, PyStr *why) {
         if (v->type == HV_REAL) {
             double x = *creal_at(&st->v, v);
             if (!isfinite(x)) {
-                ps_cat(why, "the FMU state holds an invalid Real value for ");
-                ps_cat(why, v->name);
-                ps_cat(why, ": ");
+                PS_CATS(why, "the FMU state holds an invalid Real value for ", v->name, ": ");
                 ps_repr(why, x);
                 return 1;
             }
             if (v->causality != HC_OUTPUT && slave_check_real(v, x, &m)) {
-                ps_cat(why, "the FMU state holds an invalid value: ");
-                ps_cat(why, buf);
+                PS_CATS(why, "the FMU state holds an invalid value: ", buf);
                 return 1;
             }
         } else {
             int32_t x = *cint_at(&st->v, v);
             if (v->type == HV_BOOLEAN && x != 0 && x != 1) {
-                ps_cat(why, "the FMU state holds an invalid Boolean value for ");
-                ps_cat(why, v->name);
-                ps_cat(why, ": ");
+                PS_CATS(why, "the FMU state holds an invalid Boolean value for ", v->name, ": ");
                 ps_long(why, x);
                 return 1;
             }
             if (v->type == HV_INTEGER && v->causality != HC_OUTPUT && slave_check_integer(v, x, &m)) {
-                ps_cat(why, "the FMU state holds an invalid value: ");
-                ps_cat(why, buf);
+                PS_CATS(why, "the FMU state holds an invalid value: ", buf);
                 return 1;
             }
         }
@@ -370,10 +338,7 @@ int slave_restore(Slave *S, const SlaveSnapshot *snap, const char *fname) {
     PyStr m;
     PyErr e;
     ps_init(&m, buf, sizeof buf);
-    ps_cat(&m, S->name);
-    ps_cat(&m, ": ");
-    ps_cat(&m, fname);
-    ps_cat(&m, " refused: ");
+    PS_CATS(&m, S->name, ": ", fname, " refused: ");
     if (snap == NULL || snap->magic != SLAVE_SNAPSHOT_MAGIC) {
         ps_cat(&m, "not an FMU state of " MODEL_NAME);
         slave_log(S, HS_ERROR, buf);
@@ -446,25 +411,4 @@ void slave_deserialize(const unsigned char *bytes, size_t size, SlaveSnapshot *o
         return;
     }
     memcpy(&out->st, bytes + SER_PREFIX, sizeof out->st);
-}
-
-uint32_t hers_crc32(const unsigned char *data, size_t n) {
-    uint32_t crc = 0xFFFFFFFFu;
-    size_t i;
-    int k;
-    for (i = 0; i < n; i++) {
-        crc ^= data[i];
-        for (k = 0; k < 8; k++) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-    }
-    return crc ^ 0xFFFFFFFFu;
-}
-
-uint32_t hers_fnv1a(const char *text) {
-    const unsigned char *p = (const unsigned char *)text;
-    uint32_t h = 2166136261u;
-    while (*p) {
-        h ^= *p++;
-        h *= 16777619u;
-    }
-    return h;
 }

@@ -9,8 +9,8 @@
  * doStep (exceptions and non-finite outputs discard the step and keep the last good outputs), and the
  * FMU state, which is a plain struct (get/set state is a copy).
  *
- * The FMI 2.0 layer (fmi2_inner.c behind the guard) and the FMI 3.0 layer (fmi3_api.c) call these
- * functions; neither knows the model.
+ * The FMI 2.0 backend (fmi2_native.c under the guard's shell) and the FMI 3.0 shell (fmi3_api.c) call
+ * these functions; neither knows the model.
  */
 #ifndef HERS_SLAVE_H
 #define HERS_SLAVE_H
@@ -28,6 +28,11 @@
  * ModelHidden (state that is in no variable, saved with the FMU state only when initialized, like
  * HersSlave.hidden_state) */
 #include "config.h"
+#ifdef MODEL_NO_HIDDEN
+typedef struct {
+    int32_t none;
+} ModelHidden;
+#endif
 
 typedef struct {
     ModelVariables v;
@@ -73,6 +78,10 @@ int model_hidden_problem(const SlaveState *st, PyStr *why);
 #ifdef MODEL_DIRECTIONAL_DERIVATIVES
 /* d unknown / d known at the present point; returns 0, or -1 for a pair the model does not provide */
 int model_directional_derivative(const Slave *S, uint32_t unknown, uint32_t known, double *d);
+/* out[i] = sum over j of d unknowns[i] / d knowns[j] seed[j]; 0, or -1 with (*bad_i, *bad_j) the first pair the
+ * model does not provide */
+int slave_directional_derivative(const Slave *S, const uint32_t *unknowns, size_t nu, const uint32_t *knowns,
+                                 size_t nk, const double *seed, double *out, size_t *bad_i, size_t *bad_j);
 #endif
 
 /* ---- the slave ----------------------------------------------------------------------------- */
@@ -86,7 +95,10 @@ int slave_exit_initialization(Slave *S);
 /* returns 1 (step done) or 0 (refused or discarded, logged; outputs of the last good point kept) */
 int slave_do_step(Slave *S, double t, double h);
 
-const HersVar *slave_var(uint32_t vr);
+/* pythonfmu numbers the variables 0..n-1 in declaration order: the table is direct */
+static inline const HersVar *slave_var(uint32_t vr) {
+    return vr < MODEL_N_VARIABLES ? &MODEL_VARIABLES[vr] : NULL;
+}
 /* HersSlave.check: 0 if allowed, else 1 with the message in msg */
 int slave_check_real(const HersVar *v, double x, PyStr *msg);
 int slave_check_integer(const HersVar *v, long long x, PyStr *msg);
@@ -99,12 +111,17 @@ int slave_check_fields(const Slave *S, const uint32_t *vrs, int n, PyErr *e);
 void slave_set_real(Slave *S, uint32_t vr, double x);
 void slave_set_integer(Slave *S, uint32_t vr, int32_t x);
 void slave_set_boolean(Slave *S, uint32_t vr, int32_t x);
-double slave_get_real(const Slave *S, uint32_t vr);
-int32_t slave_get_int(const Slave *S, uint32_t vr); /* Integer or Boolean */
+static inline double slave_get_real(const Slave *S, uint32_t vr) {
+    const HersVar *v = slave_var(vr);
+    return (v != NULL && v->type == HV_REAL) ? *(const double *)(const void *)((const char *)&S->s.v + v->offset) : 0.0;
+}
+/* Integer or Boolean */
+static inline int32_t slave_get_int(const Slave *S, uint32_t vr) {
+    const HersVar *v = slave_var(vr);
+    return (v != NULL && v->type != HV_REAL) ? *(const int32_t *)(const void *)((const char *)&S->s.v + v->offset) : 0;
+}
 
 void slave_log(Slave *S, int status, const char *message);
-/* "<instance>: " + text, logged */
-void slave_log_prefixed(Slave *S, int status, const char *text);
 
 /* ---- FMU state ----------------------------------------------------------------------------- */
 void slave_snapshot(const Slave *S, SlaveSnapshot *out);
@@ -115,9 +132,5 @@ size_t slave_serialized_size(void);
 void slave_serialize(const SlaveSnapshot *snap, unsigned char *out);
 /* never fails: bytes that are no state of this model give a snapshot that slave_restore refuses */
 void slave_deserialize(const unsigned char *bytes, size_t size, SlaveSnapshot *out);
-
-/* CRC-32 (IEEE 802.3, as zlib) and FNV-1a, for the FMI layers' serialized-state envelopes */
-uint32_t hers_crc32(const unsigned char *data, size_t n);
-uint32_t hers_fnv1a(const char *text);
 
 #endif
