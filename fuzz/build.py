@@ -50,9 +50,8 @@ from fuzz.model_table import write_table  # noqa: E402
 HERE = Path(__file__).resolve().parent
 CORPUS = HERE / "corpus"
 SUPPRESSIONS = HERE / "lsan_cpython.supp"
-#: the host code both engines share (fuzz/fmi_host.h), and where hers_hash.h (CRC-32, FNV-1a) lives
+#: the host code both engines share (fuzz/fmi_host.h)
 HOST_SOURCES = ("fmi_host.c", "fmi_host_calls.c", "fmi_battery.c")
-HASH_DIR = ROOT / "fmus" / "native" / "src"
 
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "-g",
             "-O1"]
@@ -114,8 +113,9 @@ def build_tools(out: Path, coverage: bool = False, fmi_version: int = 2) -> dict
     out = Path(out) / "bin"
     out.mkdir(parents=True, exist_ok=True)
     cc, inc = clang(), find_fmi2_headers()
+    # fmi2_api.h (the FMI 2.0 function list) and hers_hash.h are the guard's and the native FMUs'
     common = [cc, "-std=c99", "-Wall", "-Wextra", "-Wno-unused-parameter", f"-I{inc}", f"-I{HERE}",
-              f"-I{HASH_DIR}"]
+              *[f"-I{d}" for d in GUARD_INCLUDES]]
     # the engine of the FMI version (its API table and oracle) over the host both versions share
     engine = [str(HERE / f"{v}_{part}.c") for part in ("engine", "battery")] + [str(HERE / f) for f in HOST_SOURCES]
     tools = {"harness": out / f"{v}_harness"}
@@ -297,7 +297,7 @@ def _native_fmu2(name: str) -> Callable[[Path], Path]:
 
 
 def native_fmi2_target(name: str) -> CTarget:
-    """A native FMI 2.0 FMU of fmus/native: the guard (GUARD_STATIC_INNER) over the C model, so the
+    """A native FMI 2.0 FMU of fmus/native: the guard (the FMI 2.0 shell) over the C model, so the
     guard's promises hold (sealed serialized states, foreign pointers recognised, UTF-8 checked)."""
     from fmus.native.build import source_files
 

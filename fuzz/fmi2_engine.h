@@ -11,25 +11,13 @@
 enum { ST_SC = 4, ST_SF = 8 }; /* stepComplete, stepFailed (the others: fmi_host.h) */
 #define ST_LIVE (ST_INST | ST_INIT | ST_SC | ST_SF | ST_TERM | ST_ERR)
 
-/* The FMI 2.0 functions the host drives, X(name, mask), mask being the states where the call is allowed: the
- * one list of them in fuzz/, in the shape of the guard's FMI2_FUNCTIONS (fmus/guard/fmi2_api.h), which can
- * replace it (S_* and M_* name the oracle's states as the guard's do); the guard answers the functions of
- * FMI2_HOST_FUNCTIONS itself. */
+/* The FMI 2.0 functions the host drives: the guard's list, FMI2_FUNCTIONS(X) with X(name, mask) (fmi2_api.h),
+ * its masks here in the oracle's states (S_* and M_* as the guard names them); the guard answers the functions
+ * of FMI2_HOST_FUNCTIONS itself. */
 enum { S_INSTANTIATED = ST_INST, S_INIT = ST_INIT, S_STEP_COMPLETE = ST_SC, S_STEP_FAILED = ST_SF,
        S_STEP_IN_PROGRESS = 0, S_FATAL = ST_FATAL, M_RESET = ST_LIVE, M_SET = ST_INST | ST_INIT | ST_SC,
        M_GET = ST_INIT | ST_SC | ST_SF | ST_TERM | ST_ERR, M_STATUS = ST_SC | ST_SF | ST_TERM };
-#define FMI2_FUNCTIONS(X)                                                                                  \
-    X(Instantiate, 0) X(FreeInstance, M_RESET | S_FATAL) X(SetupExperiment, S_INSTANTIATED)                \
-    X(EnterInitializationMode, S_INSTANTIATED) X(ExitInitializationMode, S_INIT)                           \
-    X(Terminate, S_STEP_COMPLETE | S_STEP_FAILED) X(Reset, M_RESET)                                        \
-    X(GetReal, M_GET) X(GetInteger, M_GET) X(GetBoolean, M_GET) X(GetString, M_GET)                        \
-    X(SetReal, M_SET) X(SetInteger, M_SET) X(SetBoolean, M_SET) X(SetString, M_SET)                        \
-    X(GetFMUstate, M_RESET) X(SetFMUstate, M_RESET) X(FreeFMUstate, M_RESET)                               \
-    X(SerializedFMUstateSize, M_RESET) X(SerializeFMUstate, M_RESET) X(DeSerializeFMUstate, M_RESET)       \
-    X(GetDirectionalDerivative, M_GET) X(SetRealInputDerivatives, M_SET) X(GetRealOutputDerivatives,       \
-    M_GET & ~S_INIT) X(DoStep, S_STEP_COMPLETE) X(CancelStep, S_STEP_IN_PROGRESS)                          \
-    X(GetStatus, M_STATUS) X(GetRealStatus, M_STATUS) X(GetIntegerStatus, M_STATUS)                        \
-    X(GetBooleanStatus, M_STATUS) X(GetStringStatus, M_STATUS)
+#include "fmi2_api.h"
 #define FMI2_HOST_FUNCTIONS(X) X(GetTypesPlatform, 0) X(GetVersion, 0) X(SetDebugLogging, M_RESET)
 
 enum {
