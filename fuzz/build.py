@@ -46,6 +46,7 @@ if str(ROOT) not in sys.path:
 from fmus.guard.guard import (BACKEND_SOURCES, GUARD_INCLUDES, GUARD_SOURCE, INNER_SUFFIX,  # noqa: E402
                               building_python, find_fmi2_headers, generate_header)
 from fuzz.model_table import write_table  # noqa: E402
+from hers_io import model_description  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 CORPUS = HERE / "corpus"
@@ -169,9 +170,7 @@ class GuardTarget:
             # the guard checks that the resources folder is pythonfmu's (it names the slave module)
             (out / "resources" / "slavemodule.txt").write_text("stub\n", encoding="ascii")
         md = (out / "modelDescription.xml").read_bytes()
-        import xml.etree.ElementTree as ET
-
-        ident = ET.fromstring(md).find("CoSimulation").get("modelIdentifier")
+        ident = model_description.read(md).model_identifier
         lib = out / "binaries" / "linux64"
         lib.mkdir(parents=True, exist_ok=True)
         inner = lib / f"{ident}{INNER_SUFFIX}.so"

@@ -31,10 +31,11 @@ import subprocess
 import sys
 import sysconfig
 import tempfile
-import xml.etree.ElementTree as ET
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
+
+from hers_io import model_description
 
 __all__ = ["guard_fmu", "generate_header", "find_fmi2_headers", "building_python", "BuildingPython",
            "GUARD_SOURCE", "BACKEND_SOURCES", "GUARD_INCLUDES", "LIBPYTHON_ENV"]
@@ -95,18 +96,8 @@ _STATUS_CATEGORY = ("logStatusOk", "logStatusWarning", "logStatusDiscard", "logS
                     "logStatusFatal")
 
 
-def _default_initial(causality: str, variability: str) -> str | None:
-    """FMI 2.0 section 2.2.7: default of ``initial`` when the attribute is absent."""
-    if causality == "parameter":
-        return "exact"
-    if causality == "calculatedParameter":
-        return "calculated"
-    if causality in ("output", "local"):
-        return "exact" if variability == "constant" else "calculated"
-    return None  # input, independent
-
-
-def _c_string(text: str) -> str:
+def c_string(text: str) -> str:
+    """`text` as a C string literal: printable ASCII as it is, every other byte of its UTF-8 as an octal escape."""
     out = []
     for b in text.encode("utf-8"):
         ch = chr(b)
@@ -115,10 +106,6 @@ def _c_string(text: str) -> str:
         else:
             out.append(f"\\{b:03o}")
     return '"' + "".join(out) + '"'
-
-
-def _flag(element: ET.Element, name: str) -> int:
-    return 1 if element.get(name, "false").strip().lower() in ("true", "1") else 0
 
 
 #: The direct value-reference tables cover the value references below this (and below 4 n + 64 for n
@@ -142,7 +129,7 @@ def _slot_tables(tables: dict[str, dict[int, tuple]]) -> list[str]:
     return lines + ["};"]
 
 
-def generate_header(model_description: bytes | str, python: BuildingPython | None = None) -> str:
+def generate_header(model_description_xml: bytes | str, python: BuildingPython | None = None) -> str:
     """C header with the tables ``fmi2guard.c`` needs, from the text of modelDescription.xml.
 
     ``python`` (guard_fmu passes `building_python()`) adds the interpreter whose libpython the guard loads
@@ -152,39 +139,30 @@ def generate_header(model_description: bytes | str, python: BuildingPython | Non
     if python is not None and (not python.soname or (python.shared and not os.path.isabs(python.libpython))):
         raise ValueError(f"python: a shared build needs an absolute libpython path and every build a soname, "
                          f"but got libpython={python.libpython!r}, soname={python.soname!r}")
-    root = ET.fromstring(model_description)
-    if not root.get("fmiVersion", "").startswith("2."):
-        raise ValueError(f"not an FMI 2.0 model description (fmiVersion={root.get('fmiVersion')!r})")
-    cs = root.find("CoSimulation")
+    md = model_description.read(model_description_xml)
+    if md.major != 2:
+        raise ValueError(f"not an FMI 2.0 model description (fmiVersion={md.fmi_version!r})")
+    cs = md.co_simulation
     if cs is None:
         raise ValueError("modelDescription.xml has no <CoSimulation> element")
-    identifier = cs.get("modelIdentifier")
-    guid = root.get("guid")
+    identifier, guid = md.model_identifier, md.guid
     if not identifier or not guid:
         raise ValueError("modelDescription.xml lacks modelIdentifier or guid")
 
     tables: dict[str, dict[int, tuple]] = {t: {} for t in _TYPES}
-    variables = root.find("ModelVariables")
-    for sv in (variables if variables is not None else []):
-        if sv.tag != "ScalarVariable":
-            continue
-        type_el = next((c for c in sv if c.tag in _TYPES + ("Enumeration",)), None)
-        if type_el is None:
-            raise ValueError(f"variable {sv.get('name')!r} has no type element")
-        vtype = "Integer" if type_el.tag == "Enumeration" else type_el.tag
-        causality = sv.get("causality", "local")
-        variability = sv.get("variability", "continuous")
-        if causality not in _CAUSALITY or variability not in _VARIABILITY:
-            raise ValueError(f"variable {sv.get('name')!r}: bad causality/variability "
-                             f"{causality!r}/{variability!r}")
-        initial = sv.get("initial") or _default_initial(causality, variability)
-        vr = int(sv.get("valueReference"))
-        if not 0 <= vr <= 0xFFFFFFFF:
-            raise ValueError(f"variable {sv.get('name')!r}: value reference {vr} out of range")
+    for v in md.variables:
+        vtype = "Integer" if v.type == "Enumeration" else v.type
+        # FMI 2.0 section 2.2.7: variability defaults to continuous whatever the type
+        variability = v.element.get("variability", "continuous")
+        if v.causality not in _CAUSALITY or variability not in _VARIABILITY:
+            raise ValueError(f"variable {v.name!r}: bad causality/variability {v.causality!r}/{variability!r}")
+        initial = v.element.get("initial") or model_description.default_initial(v.causality, variability)
+        if not 0 <= v.value_reference <= 0xFFFFFFFF:
+            raise ValueError(f"variable {v.name!r}: value reference {v.value_reference} out of range")
         # aliases (same type and vr): the first variable wins (names are only used in messages)
-        tables[vtype].setdefault(vr, (causality, variability, initial, sv.get("name", "")))
+        tables[vtype].setdefault(v.value_reference, (v.causality, variability, initial, v.name or ""))
 
-    categories = [c.get("name", "") for c in root.iter("Category") if c.get("name")]
+    categories = [c.get("name", "") for c in md.root.iter("Category") if c.get("name")]
 
     def default_category(status: int) -> str:
         for name in (_STATUS_CATEGORY[status], "logAll"):
@@ -194,31 +172,31 @@ def generate_header(model_description: bytes | str, python: BuildingPython | Non
 
     lines = [
         f"/* generated by fmus/guard/guard.py from modelDescription.xml of {identifier} - do not edit */",
-        f"#define GUARD_MODEL_IDENTIFIER {_c_string(identifier)}",
-        f"#define GUARD_GUID {_c_string(guid)}",
-        f"#define GUARD_INNER_LIB {_c_string(identifier + INNER_SUFFIX + '.so')}",
-        f"#define GUARD_CAN_GET_AND_SET_FMU_STATE {_flag(cs, 'canGetAndSetFMUstate')}",
-        f"#define GUARD_CAN_SERIALIZE_FMU_STATE {_flag(cs, 'canSerializeFMUstate')}",
-        f"#define GUARD_PROVIDES_DIRECTIONAL_DERIVATIVE {_flag(cs, 'providesDirectionalDerivative')}",
-        f"#define GUARD_CAN_INTERPOLATE_INPUTS {_flag(cs, 'canInterpolateInputs')}",
+        f"#define GUARD_MODEL_IDENTIFIER {c_string(identifier)}",
+        f"#define GUARD_GUID {c_string(guid)}",
+        f"#define GUARD_INNER_LIB {c_string(identifier + INNER_SUFFIX + '.so')}",
+        f"#define GUARD_CAN_GET_AND_SET_FMU_STATE {int(md.flag('canGetAndSetFMUstate'))}",
+        f"#define GUARD_CAN_SERIALIZE_FMU_STATE {int(md.flag('canSerializeFMUstate'))}",
+        f"#define GUARD_PROVIDES_DIRECTIONAL_DERIVATIVE {int(md.flag('providesDirectionalDerivative'))}",
+        f"#define GUARD_CAN_INTERPOLATE_INPUTS {int(md.flag('canInterpolateInputs'))}",
         f"#define GUARD_MAX_OUTPUT_DERIVATIVE_ORDER {int(cs.get('maxOutputDerivativeOrder', '0'))}",
         "",
     ]
     if python is not None:
         lines += [
             "/* the Python that built the FMU: its libpython is loaded into a host without Python */",
-            f"#define GUARD_PYTHON_VERSION {_c_string(python.version)}",
-            f"#define GUARD_PYTHON_EXECUTABLE {_c_string(python.executable)}",
+            f"#define GUARD_PYTHON_VERSION {c_string(python.version)}",
+            f"#define GUARD_PYTHON_EXECUTABLE {c_string(python.executable)}",
             f"#define GUARD_PYTHON_SHARED {1 if python.shared else 0}",
-            f"#define GUARD_LIBPYTHON_PATH {_c_string(python.libpython if python.shared else '')}",
-            f"#define GUARD_LIBPYTHON_SONAME {_c_string(python.soname)}",
+            f"#define GUARD_LIBPYTHON_PATH {c_string(python.libpython if python.shared else '')}",
+            f"#define GUARD_LIBPYTHON_SONAME {c_string(python.soname)}",
             "",
         ]
     lines += ["#ifndef GUARD_NO_VARIABLES /* the pythonfmu backend needs only the defines */"]
     for vtype in _TYPES:
         rows = sorted(tables[vtype].items())
         body = [f"    {{{vr}u, {_CAUSALITY[c]}, {_VARIABILITY[v]}, {_INITIAL.get(i, 'I_NONE')}, "
-                f"{_c_string(n)}}}," for vr, (c, v, i, n) in rows]
+                f"{c_string(n)}}}," for vr, (c, v, i, n) in rows]
         if not body:
             body = ["    {0u, 0, 0, 0, \"\"}, /* placeholder: no variables of this type */"]
         lines += [f"static const GuardVar guard_vars_{vtype.lower()}[] = {{", *body, "};"]
@@ -229,10 +207,10 @@ def generate_header(model_description: bytes | str, python: BuildingPython | Non
         + ", ".join(f"{len(tables[t])}u" for t in _TYPES) + "};",
         *_slot_tables(tables),
         "static const char *const guard_default_category[5] = {"
-        + ", ".join(_c_string(default_category(s)) for s in range(5)) + "};",
+        + ", ".join(c_string(default_category(s)) for s in range(5)) + "};",
         f"#define GUARD_N_LOG_CATEGORIES {len(categories)}u",
         "static const char *const guard_log_categories[] = {"
-        + ", ".join([_c_string(c) for c in categories] or ['""']) + "};",
+        + ", ".join([c_string(c) for c in categories] or ['""']) + "};",
         "#endif",
         "",
     ]
@@ -286,8 +264,7 @@ def guard_fmu(fmu_path: Path, python: BuildingPython | None = None) -> None:
     if "modelDescription.xml" not in contents:
         raise ValueError(f"{fmu_path}: no modelDescription.xml")
     header = generate_header(contents["modelDescription.xml"], python or building_python())
-    identifier = ET.fromstring(contents["modelDescription.xml"]).find("CoSimulation").get(
-        "modelIdentifier")
+    identifier = model_description.read(contents["modelDescription.xml"]).model_identifier
     so_name = f"binaries/linux64/{identifier}.so"
     inner_name = f"binaries/linux64/{identifier}{INNER_SUFFIX}.so"
     already_guarded = inner_name in contents

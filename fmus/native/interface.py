@@ -31,6 +31,8 @@ from pathlib import Path
 from xml.dom.minidom import parseString
 from xml.etree.ElementTree import Element, SubElement, fromstring, tostring
 
+from fmus.guard.guard import c_string as _c_string
+
 ROOT = Path(__file__).resolve().parents[2]
 FMUS_DIR = ROOT / "fmus"
 
@@ -239,17 +241,6 @@ def native_guid(iface: Interface, sources_digest: str) -> str:
 
 
 # ------------------------------------------------------------------------------------------- C header
-def _c_string(text: str) -> str:
-    out = []
-    for b in text.encode("utf-8"):
-        ch = chr(b)
-        if 0x20 <= b < 0x7F and ch not in '"\\?':
-            out.append(ch)
-        else:
-            out.append(f"\\{b:03o}")
-    return '"' + "".join(out) + '"'
-
-
 def _c_double(x) -> str:
     x = float(x)
     if math.isinf(x):
