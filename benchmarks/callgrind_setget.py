@@ -15,11 +15,13 @@ import re
 import subprocess
 import sys
 import tempfile
-import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path[:0] = [str(ROOT)]
+
+from hers_io import model_description  # noqa: E402
 
 HOST = r"""
 #include <dlfcn.h>
@@ -72,13 +74,10 @@ def build(root, model, fmi, work):
     fmu = next(out.glob(f"{model}*.fmu"))
     with zipfile.ZipFile(fmu) as z:
         z.extractall(work / f"x{fmi}")
-    md = ET.parse(work / f"x{fmi}" / "modelDescription.xml").getroot()
-    guid = md.get("guid") or md.get("instantiationToken")
-    tag = "ScalarVariable" if fmi == 2 else "Float64"
-    vr = next(int(v.get("valueReference")) for v in md.iter(tag) if v.get("causality") == "input"
-              and (fmi == 3 or v.find("Real") is not None))
+    md = model_description.read(work / f"x{fmi}")
+    vr = next(v.value_reference for v in md.variables if v.causality == "input" and v.type in ("Real", "Float64"))
     so = next((work / f"x{fmi}" / "binaries").glob(f"*linux*/{model}.so"))
-    return so, guid, vr
+    return so, md.guid, vr
 
 
 def instructions(host, so, guid, fmi, vr, n, calls, which, work):
@@ -112,6 +111,7 @@ def main(argv=None):
                 one = (count[1, 2 * k] - count[1, k]) / k
                 more = ((count[64, 2 * k] - count[64, k]) / k - one) / 63
                 print(f"  {name:16s} {one:8.1f} per call of 1 value, {more:6.1f} per further value", flush=True)
+
 
 if __name__ == "__main__":
     main()
