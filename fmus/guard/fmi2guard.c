@@ -79,19 +79,11 @@ typedef struct {
 } Guard;
 
 typedef struct {
-    FmuStateLink link; /* first: on its owner's list */
-    unsigned magic;
+    FmuStateLink link; /* first: on its owner's list, with the FMI state it restores */
     fmi2FMUstate inner;
-    unsigned state; /* FMI state of the instance when the FMU state was taken */
 } GuardFMUstate;
 
 static fmi2Status free_inner(Guard *g, const char *fname, fmi2FMUstate *inner);
-
-static void drop_state(GuardFMUstate *w) {
-    core_unlink_state(&w->link);
-    w->magic = 0;
-    free(w);
-}
 
 static char *dup_string(const char *s) {
     size_t n = strlen(s) + 1;
@@ -229,40 +221,18 @@ static fmi2Status unknown_vr(Guard *g, const char *fname, int type, fmi2ValueRef
     return reject(g, "%s: unknown value reference %u", fname, (unsigned)vr);
 }
 
-/* Validate value references for a getter. Returns fmi2OK or the rejection status. */
-static fmi2Status check_get(Guard *g, const char *fname, int type, const fmi2ValueReference vr[],
-                            size_t nvr, const void *value) {
-    size_t i;
-    if (vr == NULL) return reject(g, "%s: vr is NULL but nvr = %lu", fname, (unsigned long)nvr);
-    if (value == NULL) return reject(g, "%s: value is NULL but nvr = %lu", fname, (unsigned long)nvr);
-    for (i = 0; i < nvr; i++)
-        if (find_var(type, vr[i]) == NULL) return unknown_vr(g, fname, type, vr[i]);
-    return fmi2OK;
-}
-
-static int settable(const GuardVar *v, unsigned state) {
-    if (v->variability == V_CONSTANT) return 0;
-    switch (state) {
-    case S_INSTANTIATED:
-        return v->causality == C_INPUT || v->initial == I_EXACT || v->initial == I_APPROX;
-    case S_INIT:
-        return v->causality == C_INPUT || v->initial == I_EXACT;
-    case S_STEP_COMPLETE:
-        return v->causality == C_INPUT ||
-               (v->causality == C_PARAMETER && v->variability == V_TUNABLE);
-    default:
-        return 0;
-    }
-}
-
-static const char *settable_rule(const GuardVar *v, unsigned state) {
+/* NULL if v can be set in state, else the rule that forbids it */
+static const char *not_settable(const GuardVar *v, unsigned state) {
     if (v->variability == V_CONSTANT) return "constants cannot be set";
     switch (state) {
     case S_INSTANTIATED:
+        if (v->causality == C_INPUT || v->initial == I_EXACT || v->initial == I_APPROX) return NULL;
         return "before initialization only inputs and variables with initial=exact or approx can be set";
     case S_INIT:
+        if (v->causality == C_INPUT || v->initial == I_EXACT) return NULL;
         return "in initialization mode only inputs and variables with initial=exact can be set";
     case S_STEP_COMPLETE:
+        if (v->causality == C_INPUT || (v->causality == C_PARAMETER && v->variability == V_TUNABLE)) return NULL;
         return "after initialization only inputs and tunable parameters can be set";
     default: return "no variable can be set in this state";
     }
@@ -289,19 +259,21 @@ static int valid_utf8(const char *s) {
     return 1;
 }
 
-static fmi2Status check_set(Guard *g, const char *fname, int type, const fmi2ValueReference vr[],
-                            size_t nvr, const void *value) {
+/* The arguments of a getter (set = 0) or setter (1): fmi2OK or the rejection status. */
+static fmi2Status check_values(Guard *g, const char *fname, int type, int set, const fmi2ValueReference vr[],
+                               size_t nvr, const void *value) {
     size_t i;
+    const char *rule;
     if (vr == NULL) return reject(g, "%s: vr is NULL but nvr = %lu", fname, (unsigned long)nvr);
     if (value == NULL) return reject(g, "%s: value is NULL but nvr = %lu", fname, (unsigned long)nvr);
     for (i = 0; i < nvr; i++) {
         const GuardVar *v = find_var(type, vr[i]);
         if (v == NULL) return unknown_vr(g, fname, type, vr[i]);
-        if (!settable(v, g->core.state))
+        if (!set) continue;
+        if ((rule = not_settable(v, g->core.state)) != NULL)
             return reject(g, "%s: %s (vr %u, causality=%s, variability=%s) cannot be set in state "
                              "%s: %s", fname, v->name, (unsigned)v->vr, causality_names[v->causality],
-                          variability_names[v->variability], core_state_name(&g->core, g->core.state),
-                          settable_rule(v, g->core.state));
+                          variability_names[v->variability], core_state_name(&g->core, g->core.state), rule);
         if (type == T_REAL) {
             double x = ((const fmi2Real *)value)[i];
             if (!isfinite(x))
@@ -368,58 +340,39 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
                                           fmi2Boolean loggingOn) {
     Guard tmp, *g;
     char err[5120], warn[1200];
+/* an instance that is refused: the message goes to the host through tmp */
+#define REFUSE(...) do { glog(&tmp, fmi2Error, "fmi2Instantiate: " __VA_ARGS__); return NULL; } while (0)
     if (functions == NULL) return NULL;
     memset(&tmp, 0, sizeof tmp);
     core_init(&tmp.core, &FMI2, S_INSTANTIATED, loggingOn);
     tmp.host = *functions;
     tmp.name = (char *)(instanceName ? instanceName : "?");
-    if (instanceName == NULL || instanceName[0] == '\0') {
-        glog(&tmp, fmi2Error, "fmi2Instantiate: instanceName must be a non-empty string");
-        return NULL;
-    }
+    if (instanceName == NULL || instanceName[0] == '\0') REFUSE("instanceName must be a non-empty string");
     if (!valid_utf8(instanceName)) { /* pythonfmu dereferences the NULL str it makes of it */
         tmp.name = (char *)"?";
-        glog(&tmp, fmi2Error, "fmi2Instantiate: instanceName is not UTF-8 (FMI 2.0 strings are UTF-8)");
-        return NULL;
+        REFUSE("instanceName is not UTF-8 (FMI 2.0 strings are UTF-8)");
     }
-    if (fmuType != fmi2CoSimulation) {
-        glog(&tmp, fmi2Error, "fmi2Instantiate: %s only supports fmi2CoSimulation (fmuType = %d)",
-             GUARD_MODEL_IDENTIFIER, (int)fmuType);
-        return NULL;
-    }
-    if (fmuResourceLocation == NULL || !valid_utf8(fmuResourceLocation)) {
-        /* pythonfmu makes a std::string of it: NULL aborted the host process (uncaught logic_error) */
-        glog(&tmp, fmi2Error, "fmi2Instantiate: fmuResourceLocation must be the UTF-8 URI of the FMU's "
-                              "resources folder but was %s", fmuResourceLocation ? "not UTF-8" : "NULL");
-        return NULL;
-    }
-    if (!backend_resources_ok(fmuResourceLocation, err, sizeof err)) {
-        glog(&tmp, fmi2Error, "fmi2Instantiate: %s", err);
-        return NULL;
-    }
-    if (fmuGUID == NULL || strcmp(fmuGUID, GUARD_GUID) != 0) {
-        glog(&tmp, fmi2Error, "fmi2Instantiate: GUID mismatch: expected %s but got %s", GUARD_GUID,
-             fmuGUID ? fmuGUID : "NULL");
-        return NULL;
-    }
+    if (fmuType != fmi2CoSimulation)
+        REFUSE("%s only supports fmi2CoSimulation (fmuType = %d)", GUARD_MODEL_IDENTIFIER, (int)fmuType);
+    /* pythonfmu makes a std::string of it: NULL aborted the host process (uncaught logic_error) */
+    if (fmuResourceLocation == NULL || !valid_utf8(fmuResourceLocation))
+        REFUSE("fmuResourceLocation must be the UTF-8 URI of the FMU's resources folder but was %s",
+               fmuResourceLocation ? "not UTF-8" : "NULL");
+    if (!backend_resources_ok(fmuResourceLocation, err, sizeof err)) REFUSE("%s", err);
+    if (fmuGUID == NULL || strcmp(fmuGUID, GUARD_GUID) != 0)
+        REFUSE("GUID mismatch: expected %s but got %s", GUARD_GUID, fmuGUID ? fmuGUID : "NULL");
     warn[0] = '\0';
-    if (!backend_load(&g_api, err, sizeof err, warn, sizeof warn)) {
-        glog(&tmp, fmi2Error, "fmi2Instantiate: %s", err);
-        return NULL;
-    }
+    if (!backend_load(&g_api, err, sizeof err, warn, sizeof warn)) REFUSE("%s", err);
     if (warn[0] != '\0') glog(&tmp, fmi2Warning, "fmi2Instantiate: %s", warn);
     g = (Guard *)calloc(1, sizeof *g);
-    if (g == NULL) {
-        glog(&tmp, fmi2Error, "fmi2Instantiate: out of memory");
-        return NULL;
-    }
+    if (g == NULL) REFUSE("out of memory");
     g->host = *functions;
     g->name = dup_string(instanceName);
     if (g->name == NULL) {
         free(g);
-        glog(&tmp, fmi2Error, "fmi2Instantiate: out of memory");
-        return NULL;
+        REFUSE("out of memory");
     }
+#undef REFUSE
     g->magic = GUARD_MAGIC;
     core_init(&g->core, &FMI2, S_INSTANTIATED, loggingOn);
     g->innercb.logger = inner_logger;
@@ -440,12 +393,9 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
     return g;
 }
 
-/* an FMU state the host did not free, freed with its instance */
+/* the inner part of an FMU state the host did not free, freed with its instance */
 static void free_left_over(FmuCore *core, FmuStateLink *link) {
-    Guard *g = (Guard *)core;
-    GuardFMUstate *w = (GuardFMUstate *)link;
-    free_inner(g, "fmi2FreeInstance", &w->inner);
-    drop_state(w);
+    free_inner((Guard *)core, "fmi2FreeInstance", &((GuardFMUstate *)link)->inner);
 }
 
 FMI2_Export void fmi2FreeInstance(fmi2Component c) {
@@ -507,30 +457,26 @@ TRANSITION(Terminate, S_TERMINATED, (void)0)
 TRANSITION(Reset, S_INSTANTIATED, g->core.stop_defined = 0) /* fmi2Reset forgets the stop time */
 
 /* ------------------------------------------------------------------ getters and setters */
-/* Dir Get or Set; a setter may return fmi2Discard */
-#define ACCESSOR(Dir, Fn, T, VT, CONST, check, discard_ok)                                              \
+/* Dir Get or Set (set = 1); a setter may return fmi2Discard */
+#define ACCESSOR(Dir, Fn, T, VT, CONST, set)                                                            \
     FMI2_Export fmi2Status fmi2##Dir##Fn(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,   \
                                          CONST VT value[]) {                                           \
         fmi2Status chk;                                                                                \
         ENTER(Dir##Fn);                                                                                \
         if (nvr == 0) return fmi2OK;                                                                   \
-        chk = check(g, "fmi2" #Dir #Fn, T, vr, nvr, value);                                            \
+        chk = check_values(g, "fmi2" #Dir #Fn, T, set, vr, nvr, value);                                \
         if (chk != fmi2OK) return chk;                                                                 \
         BEGIN_INNER(g);                                                                                \
-        return finish(g, "fmi2" #Dir #Fn, g_api.Dir##Fn(g->inner, vr, nvr, value), discard_ok);        \
+        return finish(g, "fmi2" #Dir #Fn, g_api.Dir##Fn(g->inner, vr, nvr, value), set);               \
     }
 #define FMI2_TYPES(X) X(Real, T_REAL) X(Integer, T_INTEGER) X(Boolean, T_BOOLEAN) X(String, T_STRING)
-#define GETTER(Fn, T) ACCESSOR(Get, Fn, T, fmi2##Fn, , check_get, 0)
-#define SETTER(Fn, T) ACCESSOR(Set, Fn, T, fmi2##Fn, const, check_set, 1)
+#define GETTER(Fn, T) ACCESSOR(Get, Fn, T, fmi2##Fn, , 0)
+#define SETTER(Fn, T) ACCESSOR(Set, Fn, T, fmi2##Fn, const, 1)
 FMI2_TYPES(GETTER)
 FMI2_TYPES(SETTER)
 
 /* ------------------------------------------------------------------ FMU state */
-static GuardFMUstate *as_state(fmi2FMUstate s) {
-    GuardFMUstate *w = (GuardFMUstate *)s;
-    if (w == NULL || w->magic != STATE_MAGIC) return NULL;
-    return w;
-}
+#define as_state(s) ((GuardFMUstate *)core_state_of(s, STATE_MAGIC))
 
 /* a capability flag of modelDescription.xml: 1 if set, else the rejection */
 static int capable(Guard *g, int flag, const char *fname, const char *attribute) {
@@ -576,7 +522,7 @@ static fmi2Status keep_state(Guard *g, const char *fname, fmi2Status r, fmi2FMUs
             free_inner(g, fname, &fresh);
             return reject(g, "%s: out of memory", fname);
         }
-        w->magic = STATE_MAGIC;
+        w->link.magic = STATE_MAGIC;
         *FMUstate = w;
     } else {
         r2 = free_inner(g, fname, &w->inner); /* overwrite an existing state */
@@ -584,7 +530,7 @@ static fmi2Status keep_state(Guard *g, const char *fname, fmi2Status r, fmi2FMUs
     }
     core_own_state(&g->core, &w->link);
     w->inner = fresh;
-    w->state = state;
+    w->link.state = state;
     return r;
 }
 
@@ -614,7 +560,7 @@ FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     if ((w = valid_state(g, "fmi2SetFMUstate", FMUstate)) == NULL) return fmi2Error;
     BEGIN_INNER(g);
     r = finish(g, "fmi2SetFMUstate", g_api.SetFMUstate(g->inner, w->inner), 0);
-    if (r <= fmi2Warning) g->core.state = w->state;
+    if (r <= fmi2Warning) g->core.state = w->link.state;
     return r;
 }
 
@@ -626,7 +572,7 @@ FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
     if (g->core.state == S_FATAL) {
         /* Do not touch the inner library; release the wrapper, leak the inner state. */
         if (FMUstate != NULL && (w = as_state(*FMUstate)) != NULL) {
-            drop_state(w);
+            core_drop_state(&w->link);
             *FMUstate = NULL;
         }
         glog(g, fmi2Error, "fmi2FreeFMUstate is not allowed in state fatal (the inner FMU state is "
@@ -643,7 +589,7 @@ FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
         BEGIN_INNER(g);
         r = finish(g, "fmi2FreeFMUstate", g_api.FreeFMUstate(g->inner, &w->inner), 0);
     }
-    drop_state(w);
+    core_drop_state(&w->link);
     *FMUstate = NULL;
     return r;
 }
@@ -690,7 +636,7 @@ FMI2_Export fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUst
     if (inner_size > (size_t)-1 - SER_HEADER - SER_TRAILER || size != inner_size + SER_HEADER + SER_TRAILER)
         return reject(g, "fmi2SerializeFMUstate: size must be %lu (fmi2SerializedFMUstateSize) but was %lu",
                       (unsigned long)(inner_size + SER_HEADER + SER_TRAILER), (unsigned long)size);
-    core_seal_header((unsigned char *)serializedState, STATE_MAGIC, w->state);
+    core_seal_header((unsigned char *)serializedState, STATE_MAGIC, w->link.state);
     BEGIN_INNER(g);
     r = finish(g, "fmi2SerializeFMUstate",
                g_api.SerializeFMUstate(g->inner, w->inner, serializedState + SER_HEADER,

@@ -60,9 +60,7 @@ typedef struct {
 } Fmu3;
 
 typedef struct {
-    FmuStateLink link; /* first: on its owner's list */
-    uint32_t magic;
-    unsigned state;
+    FmuStateLink link; /* first: on its owner's list, with the FMI state it restores */
     double time;
     SlaveSnapshot snap;
 } State3;
@@ -124,11 +122,10 @@ static const char *set_rule(unsigned state) {
 }
 
 /* The arguments of a getter (set = 0) or setter (1): the first value reference that is no variable of
- * the type is reported, else (a setter) the first variable that cannot be set or value that is not finite,
- * in one pass. */
+ * the type is reported, else (a setter) the first variable that cannot be set or value that is not finite. */
 static fmi3Status check_values(Fmu3 *f, const char *fname, int type, int set, const fmi3ValueReference vr[],
                                size_t nvr, const void *values, size_t nValues) {
-    size_t i, bad = nvr;
+    size_t i;
     if (nvr > 0 && (vr == NULL || values == NULL))
         return reject(f, "%s: valueReferences or values is NULL but nValueReferences = %lu", fname, (unsigned long)nvr);
     if (nValues != nvr)
@@ -136,30 +133,22 @@ static fmi3Status check_values(Fmu3 *f, const char *fname, int type, int set, co
                       (unsigned long)nValues, (unsigned long)nvr);
     for (i = 0; i < nvr; i++) {
         const HersVar *v = slave_var(vr[i]);
-        if (v == NULL || v->type != type) {
-            if (type == HV_REAL && vr[i] == TIME_VR) {
-                if (set && bad == nvr) bad = i;
-                continue;
-            }
+        if ((v == NULL || v->type != type) && !(type == HV_REAL && vr[i] == TIME_VR))
             return unknown_vr(f, fname, type, vr[i]);
-        }
-        if (set && bad == nvr &&
-            (v->causality == HC_OUTPUT || (f->core.state == S_STEP && v->causality != HC_INPUT) ||
-             (type == HV_REAL && !isfinite(((const double *)values)[i]))))
-            bad = i;
     }
-    if (bad == nvr) return fmi3OK;
-    {
-        const HersVar *v = slave_var(vr[bad]);
-        if (vr[bad] == TIME_VR)
-            return reject(f, "%s: time (vr %u, causality=independent) cannot be set", fname, (unsigned)vr[bad]);
+    for (i = 0; set && i < nvr; i++) {
+        const HersVar *v = slave_var(vr[i]);
+        if (vr[i] == TIME_VR)
+            return reject(f, "%s: time (vr %u, causality=independent) cannot be set", fname, (unsigned)vr[i]);
         if (v->causality == HC_OUTPUT || (f->core.state == S_STEP && v->causality != HC_INPUT))
             return reject(f, "%s: %s (vr %u, causality=%s) cannot be set in state %s: %s", fname, v->name,
                           (unsigned)v->vr, causality_names[v->causality], core_state_name(&f->core, f->core.state),
                           set_rule(f->core.state));
-        return reject(f, "%s: %s (vr %u) must be finite but was %g", fname, v->name, (unsigned)v->vr,
-                      ((const double *)values)[bad]);
+        if (type == HV_REAL && !isfinite(((const double *)values)[i]))
+            return reject(f, "%s: %s (vr %u) must be finite but was %g", fname, v->name, (unsigned)v->vr,
+                          ((const double *)values)[i]);
     }
+    return fmi3OK;
 }
 
 /* ------------------------------------------------------------------------------ life cycle */
@@ -231,18 +220,12 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
     return f;
 }
 
-static void free_left_over(FmuCore *core, FmuStateLink *link) {
-    State3 *w = (State3 *)link;
-    w->magic = 0;
-    free(w);
-}
-
 FMI3_Export void fmi3FreeInstance(fmi3Instance instance) {
     Fmu3 *f = as_fmu(instance);
     if (f == NULL) return;
     /* FMI 3.0 section 2.3.1: frees all the memory the functions of the FMU allocated, the FMU states
      * the host did not free included */
-    core_free_states(&f->core, free_left_over);
+    core_free_states(&f->core, NULL);
     slave_free(f->slave);
     f->magic = 0;
     free(f);
@@ -461,10 +444,7 @@ FMI3_Export fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentComm
 }
 
 /* ------------------------------------------------------------------------------ FMU state */
-static State3 *as_state(fmi3FMUState s) {
-    State3 *w = (State3 *)s;
-    return (w != NULL && w->magic == STATE3_MAGIC) ? w : NULL;
-}
+#define as_state(s) ((State3 *)core_state_of(s, STATE3_MAGIC))
 
 /* the FMU state *FMUState (a new one if NULL), on this instance's list, with the FMI state and time it
  * restores; NULL after the rejection */
@@ -479,8 +459,8 @@ static State3 *keep_state(Fmu3 *f, const char *fname, fmi3FMUState *FMUState, un
         return NULL;
     }
     core_own_state(&f->core, &w->link);
-    w->magic = STATE3_MAGIC;
-    w->state = state;
+    w->link.magic = STATE3_MAGIC;
+    w->link.state = state;
     w->time = time;
     *FMUState = w;
     return w;
@@ -504,7 +484,7 @@ FMI3_Export fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUSt
     if (w == NULL) return reject(f, "fmi3SetFMUState: FMUState is not a valid state of this FMU");
     r = slave_restore(f->slave, &w->snap, "fmi3SetFMUState");
     if (r == HS_OK) {
-        f->core.state = w->state;
+        f->core.state = w->link.state;
         f->time = w->time;
     }
     return finish(f, r);
@@ -518,9 +498,7 @@ FMI3_Export fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMU
     if (*FMUState == NULL) return fmi3OK;
     w = as_state(*FMUState);
     if (w == NULL) return reject(f, "fmi3FreeFMUState: *FMUState is not a state of this FMU");
-    core_unlink_state(&w->link);
-    w->magic = 0;
-    free(w);
+    core_drop_state(&w->link);
     *FMUState = NULL;
     return fmi3OK;
 }
@@ -548,7 +526,7 @@ FMI3_Export fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState
     if (size != need)
         return reject(f, "fmi3SerializeFMUState: size %lu is not fmi3SerializedFMUStateSize = %lu", (unsigned long)size,
                       (unsigned long)need);
-    core_seal_header(out, STATE3_MAGIC, w->state);
+    core_seal_header(out, STATE3_MAGIC, w->link.state);
     memcpy(out + 8, &w->time, sizeof w->time);
     slave_serialize(&w->snap, out + SER_HEADER);
     core_seal(out, size, MODEL_GUID);

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "hers_hash.h"
 
@@ -104,7 +105,7 @@ int core_check_categories(FmuCore *core, const char *fname, size_t n, const char
 }
 
 /* ------------------------------------------------------------------------------ FMU states */
-void core_unlink_state(FmuStateLink *w) {
+static void unlink_state(FmuStateLink *w) {
     if (w->owner == NULL) return;
     if (w->prev) w->prev->next = w->next;
     else w->owner->states = w->next;
@@ -115,18 +116,29 @@ void core_unlink_state(FmuStateLink *w) {
 /* FMI 2.0 section 2.1.5, FMI 3.0 section 2.3.1: freeing an instance frees all the memory its functions
  * allocated, the FMU states the host did not free included */
 void core_own_state(FmuCore *core, FmuStateLink *w) {
-    core_unlink_state(w);
+    unlink_state(w);
     w->owner = core;
     w->next = core->states;
     if (core->states) core->states->prev = w;
     core->states = w;
 }
 
-void core_free_states(FmuCore *core, void (*drop)(FmuCore *core, FmuStateLink *link)) {
+FmuStateLink *core_state_of(void *p, uint32_t magic) {
+    FmuStateLink *w = (FmuStateLink *)p;
+    return (w != NULL && w->magic == magic) ? w : NULL;
+}
+
+void core_drop_state(FmuStateLink *w) {
+    unlink_state(w);
+    w->magic = 0;
+    free(w);
+}
+
+void core_free_states(FmuCore *core, void (*release)(FmuCore *core, FmuStateLink *link)) {
     while (core->states != NULL) {
         FmuStateLink *w = core->states;
-        core_unlink_state(w);
-        drop(core, w);
+        if (release) release(core, w);
+        core_drop_state(w);
     }
 }
 

@@ -30,10 +30,13 @@ typedef struct {
     void (*emit)(const FmuCore *core, int status, const char *category, const char *text);
 } FmuVersion;
 
-/* an FMU state on the list of the instance that made it (or last overwrote it) */
+/* an FMU state on the list of the instance that made it (or last overwrote it); first in the shell's
+ * struct, which is allocated with malloc */
 struct FmuStateLink {
     FmuStateLink *prev, *next;
     FmuCore *owner;
+    uint32_t magic; /* the shell's, 0 once freed */
+    unsigned state; /* FMI state of the instance when the FMU state was taken */
 };
 
 struct FmuCore {
@@ -79,9 +82,13 @@ int core_check_categories(FmuCore *core, const char *fname, size_t n, const char
 
 /* ---- FMU states --------------------------------------------------------------------------------- */
 void core_own_state(FmuCore *core, FmuStateLink *link);
-void core_unlink_state(FmuStateLink *link);
-/* calls drop on every state of the instance (fmiXFreeInstance frees those the host did not free) */
-void core_free_states(FmuCore *core, void (*drop)(FmuCore *core, FmuStateLink *link));
+/* p if it is an FMU state with this magic, else NULL */
+FmuStateLink *core_state_of(void *p, uint32_t magic);
+/* off its owner's list and freed */
+void core_drop_state(FmuStateLink *link);
+/* drops every state of the instance, after `release` (if not NULL) on each (fmiXFreeInstance frees those the
+ * host did not free) */
+void core_free_states(FmuCore *core, void (*release)(FmuCore *core, FmuStateLink *link));
 
 /* ---- serialized states: header (magic, FMI state, the shell's words), payload, trailer ------------ */
 #define CORE_SER_TRAILER 8 /* FNV-1a of the token, CRC-32 of everything before it */
