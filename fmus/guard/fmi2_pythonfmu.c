@@ -209,72 +209,67 @@ static int load_python(char *err, size_t errlen, char *warn, size_t warnlen) {
 }
 #endif
 
+/* The inner library, dlopen'ed from the folder of the guard, with its functions in api: its handle, or NULL
+ * with the reason in err (a handle is never dlclose'd, see top of file). */
+static void *open_inner(Fmi2Api *api, char *err, size_t errlen) {
+    Dl_info info;
+    char path[4096];
+    const char *slash;
+    size_t dirlen;
+    void *h, *sym;
+    if (!dladdr((void *)(size_t)&guard_anchor, &info) || info.dli_fname == NULL) {
+        snprintf(err, errlen, "dladdr failed to locate the guard library");
+        return NULL;
+    }
+    slash = strrchr(info.dli_fname, '/');
+    dirlen = slash ? (size_t)(slash - info.dli_fname) : 0;
+    if (dirlen + 2 + strlen(GUARD_INNER_LIB) > sizeof path) {
+        snprintf(err, errlen, "path of the guard library is too long");
+        return NULL;
+    }
+    if (slash)
+        snprintf(path, sizeof path, "%.*s/%s", (int)dirlen, info.dli_fname, GUARD_INNER_LIB);
+    else
+        snprintf(path, sizeof path, "./%s", GUARD_INNER_LIB);
+    h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (h == NULL) {
+        const char *e = dlerror();
+        snprintf(err, errlen, "cannot load %s: %s", path, e ? e : "unknown dlopen error");
+        return NULL;
+    }
+#define LOAD(field, mask)                                                                          \
+    if ((sym = dlsym(h, "fmi2" #field)) == NULL) {                                                 \
+        snprintf(err, errlen, "%s does not export fmi2" #field, path);                             \
+        return NULL; /* the handle is leaked on purpose (never dlclose) */                         \
+    }                                                                                              \
+    memcpy(&api->field, &sym, sizeof sym);
+    FMI2_FUNCTIONS(LOAD)
+#undef LOAD
+    return h;
+}
+
 /* Returns 1 on success; on failure writes a message to err.  warn gets what the host should know even
  * though the load succeeded. */
 int backend_load(Fmi2Api *out, char *err, size_t errlen, char *warn, size_t warnlen) {
     int ok = 1;
     pthread_mutex_lock(&g_lock);
     if (g_handle == NULL) {
-        Dl_info info;
-        char path[4096];
-        const char *slash;
-        size_t dirlen;
-        void *h;
         Fmi2Api api;
+        void *h = NULL;
         memset(&api, 0, sizeof api);
 #ifdef GUARD_LIBPYTHON_SONAME
-        if (!load_python(err, errlen, warn, warnlen)) {
-            ok = 0;
-            goto done;
-        }
+        ok = load_python(err, errlen, warn, warnlen);
 #else
         (void)warn;
         (void)warnlen;
 #endif
-        if (!dladdr((void *)(size_t)&guard_anchor, &info) || info.dli_fname == NULL) {
-            snprintf(err, errlen, "dladdr failed to locate the guard library");
-            ok = 0;
-            goto done;
-        }
-        slash = strrchr(info.dli_fname, '/');
-        dirlen = slash ? (size_t)(slash - info.dli_fname) : 0;
-        if (dirlen + 2 + strlen(GUARD_INNER_LIB) > sizeof path) {
-            snprintf(err, errlen, "path of the guard library is too long");
-            ok = 0;
-            goto done;
-        }
-        if (slash)
-            snprintf(path, sizeof path, "%.*s/%s", (int)dirlen, info.dli_fname, GUARD_INNER_LIB);
-        else
-            snprintf(path, sizeof path, "./%s", GUARD_INNER_LIB);
-        h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-        if (h == NULL) {
-            const char *e = dlerror();
-            snprintf(err, errlen, "cannot load %s: %s", path, e ? e : "unknown dlopen error");
-            ok = 0;
-            goto done;
-        }
-#define LOAD(field, mask)                                                                          \
-    do {                                                                                           \
-        void *sym = dlsym(h, "fmi2" #field);                                                       \
-        if (sym == NULL) {                                                                         \
-            snprintf(err, errlen, "%s does not export fmi2" #field, path);                         \
-            ok = 0;                                                                                \
-            goto done; /* handle is leaked on purpose (never dlclose) */                           \
-        }                                                                                          \
-        memcpy(&api.field, &sym, sizeof sym);                                                      \
-    } while (0);
-        FMI2_FUNCTIONS(LOAD)
-#undef LOAD
-        g_api = api;
-        g_handle = h;
+        if (ok) ok = (h = open_inner(&api, err, errlen)) != NULL;
+        if (ok) g_api = api, g_handle = h;
     }
-done:
     pthread_mutex_unlock(&g_lock);
     if (ok) *out = g_api;
     return ok;
 }
-
 
 /* pythonfmu 0.7 reads <resources>/slavemodule.txt, <resources> being fmuResourceLocation with every "%20"
  * made a space and the first "file://" removed, and without that file it calls a NULL class object (the
