@@ -298,6 +298,7 @@ static int state_problem(const SlaveState *st, PyStr *why) {
         const HersVar *v = &MODEL_VARIABLES[i];
         char buf[HERS_MSG_MAX];
         PyStr m;
+        int refused; /* by HersSlave.check, the message in buf */
         ps_init(&m, buf, sizeof buf);
         if (v->type == HV_REAL) {
             double x = *creal_at(&st->v, v);
@@ -306,10 +307,7 @@ static int state_problem(const SlaveState *st, PyStr *why) {
                 ps_repr(why, x);
                 return 1;
             }
-            if (v->causality != HC_OUTPUT && slave_check_real(v, x, &m)) {
-                PS_CATS(why, "the FMU state holds an invalid value: ", buf);
-                return 1;
-            }
+            refused = v->causality != HC_OUTPUT && slave_check_real(v, x, &m);
         } else {
             int32_t x = *cint_at(&st->v, v);
             if (v->type == HV_BOOLEAN && x != 0 && x != 1) {
@@ -317,10 +315,11 @@ static int state_problem(const SlaveState *st, PyStr *why) {
                 ps_long(why, x);
                 return 1;
             }
-            if (v->type == HV_INTEGER && v->causality != HC_OUTPUT && slave_check_integer(v, x, &m)) {
-                PS_CATS(why, "the FMU state holds an invalid value: ", buf);
-                return 1;
-            }
+            refused = v->type == HV_INTEGER && v->causality != HC_OUTPUT && slave_check_integer(v, x, &m);
+        }
+        if (refused) {
+            PS_CATS(why, "the FMU state holds an invalid value: ", buf);
+            return 1;
         }
     }
     if (!((st->ready == 0 || st->ready == 1) && isfinite(st->t0) &&
@@ -337,19 +336,13 @@ int slave_restore(Slave *S, const SlaveSnapshot *snap, const char *fname) {
     char buf[HERS_MSG_MAX];
     PyStr m;
     PyErr e;
+    int refused = snap == NULL || snap->magic != SLAVE_SNAPSHOT_MAGIC;
     ps_init(&m, buf, sizeof buf);
     PS_CATS(&m, S->name, ": ", fname, " refused: ");
-    if (snap == NULL || snap->magic != SLAVE_SNAPSHOT_MAGIC) {
-        ps_cat(&m, "not an FMU state of " MODEL_NAME);
-        slave_log(S, HS_ERROR, buf);
-        return HS_ERROR;
-    }
-    if (snap->problem[0] != '\0') {
-        ps_cat(&m, snap->problem);
-        slave_log(S, HS_ERROR, buf);
-        return HS_ERROR;
-    }
-    if (state_problem(&snap->st, &m)) {
+    if (refused) ps_cat(&m, "not an FMU state of " MODEL_NAME);
+    else if ((refused = snap->problem[0] != '\0')) ps_cat(&m, snap->problem);
+    else refused = state_problem(&snap->st, &m);
+    if (refused) {
         slave_log(S, HS_ERROR, buf);
         return HS_ERROR;
     }
