@@ -430,6 +430,20 @@ static int measure(const ModelVariables *v, Measurement *m, PyErr *e) {
 
 typedef int Damper(Slave *S, PyErr *e);
 
+/* the outputs of every damper model for the force f at the present vd: its tangent f0 + slope vd, the current
+ * and the powers; no generator (an ideal or linear damper: mode_hesa sets its own) */
+static void put_force(ModelVariables *v, double f, double current, double slope, double f0) {
+    v->F = f;
+    v->I = current;
+    v->dF_dvd = slope;
+    v->F_0 = f0;
+    v->P_mech = f * v->vd;
+    v->P_net = (v->k_s * v->fd + f) * v->vd;
+    v->P_elec = 0.0;
+    v->current_feasible = 1;
+    v->in_fit_range = 1;
+}
+
 /* damper = hesa: the law picks the current, the HESA gives the force */
 static int mode_hesa(Slave *S, PyErr *e) {
     ModelVariables *v = &S->s.v;
@@ -444,13 +458,8 @@ static int mode_hesa(Slave *S, PyErr *e) {
     vd = m.vd;
     f = damper_force(vd, current, hp);
     slope = force_slope(vd, current, hp);
-    v->F = f;
-    v->I = current;
-    v->dF_dvd = slope;
-    v->F_0 = f - slope * vd;
+    put_force(v, f, current, slope, f - slope * vd);
     for (j = 0; j < HERS_N_TABLE; j++) *table_F(v, j) = d->table_base[j] + d->table_gain[j] * current;
-    v->P_mech = f * vd;
-    v->P_net = (v->k_s * m.fd + f) * vd;
     g = generator(vd, current, hp);
     v->P_elec = g.p_elec;
     v->current_feasible = g.feasible;
@@ -464,16 +473,8 @@ static int mode_linear(Slave *S, PyErr *e) {
     double vd = v->vd, f = v->c_lin * vd;
     int j;
     (void)e;
-    v->F = f;
-    v->I = 0.0;
-    v->dF_dvd = v->c_lin;
-    v->F_0 = 0.0;
+    put_force(v, f, 0.0, v->c_lin, 0.0);
     for (j = 0; j < HERS_N_TABLE; j++) *table_F(v, j) = v->c_lin * S->s.d.table_vd[j];
-    v->P_mech = f * vd;
-    v->P_net = (v->k_s * v->fd + f) * vd;
-    v->P_elec = 0.0;
-    v->current_feasible = 1;
-    v->in_fit_range = 1;
     return 0;
 }
 
@@ -490,16 +491,8 @@ static int mode_ideal(Slave *S, PyErr *e) {
     if (demand(d->law_ideal, d, &m, &dm, e)) return -1;
     vd = m.vd;
     ideal_force(dm, vd, d->ctrl.I_max, &d->ideal, &f, &c);
-    v->F = f;
-    v->I = 0.0;
-    v->dF_dvd = c;
-    v->F_0 = f - c * vd;
+    put_force(v, f, 0.0, c, f - c * vd);
     for (j = 0; j < HERS_N_TABLE; j++) *table_F(v, j) = c * d->table_vd[j];
-    v->P_mech = f * vd;
-    v->P_net = (v->k_s * m.fd + f) * vd;
-    v->P_elec = 0.0;
-    v->current_feasible = 1;
-    v->in_fit_range = 1;
     return 0;
 }
 
