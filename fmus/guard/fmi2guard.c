@@ -69,7 +69,6 @@ static Fmi2Api g_api; /* the backend's functions, set in the first fmi2Instantia
 
 typedef struct {
     FmuCore core; /* first: the core's callbacks get it */
-    unsigned magic;
     fmi2Component inner;
     fmi2CallbackFunctions host;    /* copy of the host's callbacks */
     fmi2CallbackFunctions innercb; /* what the inner library gets; componentEnvironment = this */
@@ -139,7 +138,7 @@ static void inner_logger(fmi2ComponentEnvironment env, fmi2String instanceName, 
     Guard *g = (Guard *)env;
     int st = (int)status;
     (void)instanceName;
-    if (g == NULL || g->magic != GUARD_MAGIC) return;
+    if (core_checked(g, GUARD_MAGIC) == NULL) return;
     if (st < fmi2OK || st > fmi2Fatal) {
         /* hosts index tables by the status: it must be one of the five; the call fails */
         core_logged(&g->core, fmi2Error);
@@ -151,11 +150,7 @@ static void inner_logger(fmi2ComponentEnvironment env, fmi2String instanceName, 
     emit(&g->core, st, category, message ? message : "");
 }
 
-static Guard *as_guard(fmi2Component c) {
-    Guard *g = (Guard *)c;
-    if (g == NULL || g->magic != GUARD_MAGIC) return NULL;
-    return g;
-}
+#define as_guard(c) ((Guard *)core_checked(c, GUARD_MAGIC))
 
 /* Null component or foreign pointer: cannot log (no callbacks), just fail. */
 #define ENTER_MASK(fname, mask)                                                                    \
@@ -373,7 +368,7 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
         REFUSE("out of memory");
     }
 #undef REFUSE
-    g->magic = GUARD_MAGIC;
+    g->core.magic = GUARD_MAGIC;
     core_init(&g->core, &FMI2, S_INSTANTIATED, loggingOn);
     g->innercb.logger = inner_logger;
     g->innercb.allocateMemory = functions->allocateMemory ? functions->allocateMemory : default_alloc;
@@ -385,7 +380,7 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
                                  visible, fmi2True /* always: pythonfmu drops all messages otherwise */);
     if (g->inner == NULL) {
         glog(g, fmi2Error, "fmi2Instantiate: %s failed to instantiate %s", backend_what, instanceName);
-        g->magic = 0;
+        g->core.magic = 0;
         free(g->name);
         free(g);
         return NULL;
@@ -395,7 +390,9 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuT
 
 /* the inner part of an FMU state the host did not free, freed with its instance */
 static void free_left_over(FmuCore *core, FmuStateLink *link) {
-    free_inner((Guard *)core, "fmi2FreeInstance", &((GuardFMUstate *)link)->inner);
+    Guard *g = (Guard *)core;
+    GuardFMUstate *w = (GuardFMUstate *)link;
+    free_inner(g, "fmi2FreeInstance", &w->inner);
 }
 
 FMI2_Export void fmi2FreeInstance(fmi2Component c) {
@@ -414,7 +411,7 @@ FMI2_Export void fmi2FreeInstance(fmi2Component c) {
     core_free_states(&g->core, free_left_over);
     if (g->inner && g->core.state != S_FATAL) g_api.FreeInstance(g->inner);
     g->inner = NULL;
-    g->magic = 0;
+    g->core.magic = 0;
     for (i = 0; i < g->ncat; i++) free(g->cats[i]);
     free(g->cats);
     free(g->name);
@@ -476,15 +473,19 @@ FMI2_TYPES(GETTER)
 FMI2_TYPES(SETTER)
 
 /* ------------------------------------------------------------------ FMU state */
-#define as_state(s) ((GuardFMUstate *)core_state_of(s, STATE_MAGIC))
+#define as_state(s) ((GuardFMUstate *)core_checked(s, STATE_MAGIC))
 
 /* a capability flag of modelDescription.xml: 1 if set, else the rejection */
-static int capable(Guard *g, int flag, const char *fname, const char *attribute) {
+static int capable(Guard *g, int flag, const char *attribute, const char *fname) {
     if (!flag) reject(g, "%s is not supported (%s is false in modelDescription.xml)", fname, attribute);
     return flag;
 }
-#define check_can_get_set(g, fname) capable(g, GUARD_CAN_GET_AND_SET_FMU_STATE, fname, "canGetAndSetFMUstate")
-#define check_can_serialize(g, fname) capable(g, GUARD_CAN_SERIALIZE_FMU_STATE, fname, "canSerializeFMUstate")
+#define CAN_GET_AND_SET GUARD_CAN_GET_AND_SET_FMU_STATE, "canGetAndSetFMUstate"
+#define CAN_SERIALIZE GUARD_CAN_SERIALIZE_FMU_STATE, "canSerializeFMUstate"
+/* ENTER(f), then the capability (flag, attribute) that f needs */
+#define ENTER_IF(f, ...) \
+    ENTER(f);            \
+    if (!capable(g, __VA_ARGS__, "fmi2" #f)) return fmi2Error
 
 /* the wrapper of an FMU state that holds an inner state, else NULL after the rejection */
 static GuardFMUstate *valid_state(Guard *g, const char *fname, fmi2FMUstate s) {
@@ -538,8 +539,7 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) 
     fmi2FMUstate fresh = NULL;
     GuardFMUstate *w = NULL;
     fmi2Status r;
-    ENTER(GetFMUstate);
-    if (!check_can_get_set(g, "fmi2GetFMUstate")) return fmi2Error;
+    ENTER_IF(GetFMUstate, CAN_GET_AND_SET);
     if (FMUstate == NULL) return reject(g, "fmi2GetFMUstate: FMUstate is NULL");
     if (*FMUstate != NULL) {
         w = as_state(*FMUstate);
@@ -554,8 +554,7 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate) 
 FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate) {
     GuardFMUstate *w;
     fmi2Status r;
-    ENTER(SetFMUstate);
-    if (!check_can_get_set(g, "fmi2SetFMUstate")) return fmi2Error;
+    ENTER_IF(SetFMUstate, CAN_GET_AND_SET);
     if (FMUstate == NULL) return reject(g, "fmi2SetFMUstate: FMUstate is NULL");
     if ((w = valid_state(g, "fmi2SetFMUstate", FMUstate)) == NULL) return fmi2Error;
     BEGIN_INNER(g);
@@ -580,7 +579,7 @@ FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
         return fmi2Error;
     }
     if (!core_allowed(&g->core, "fmi2FreeFMUstate", M_FreeFMUstate)) return fmi2Error;
-    if (!check_can_get_set(g, "fmi2FreeFMUstate")) return fmi2Error;
+    if (!capable(g, CAN_GET_AND_SET, "fmi2FreeFMUstate")) return fmi2Error;
     if (FMUstate == NULL) return reject(g, "fmi2FreeFMUstate: FMUstate is NULL");
     if (*FMUstate == NULL) return fmi2OK; /* FMI 2.0: ignored */
     w = as_state(*FMUstate);
@@ -602,8 +601,7 @@ FMI2_Export fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate 
     GuardFMUstate *w;
     size_t inner_size = 0;
     fmi2Status r;
-    ENTER(SerializedFMUstateSize);
-    if (!check_can_serialize(g, "fmi2SerializedFMUstateSize")) return fmi2Error;
+    ENTER_IF(SerializedFMUstateSize, CAN_SERIALIZE);
     if (size == NULL) return reject(g, "fmi2SerializedFMUstateSize: size is NULL");
     if ((w = valid_state(g, "fmi2SerializedFMUstateSize", FMUstate)) == NULL) return fmi2Error;
     BEGIN_INNER(g);
@@ -621,8 +619,7 @@ FMI2_Export fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUst
     GuardFMUstate *w;
     size_t inner_size = 0;
     fmi2Status r;
-    ENTER(SerializeFMUstate);
-    if (!check_can_serialize(g, "fmi2SerializeFMUstate")) return fmi2Error;
+    ENTER_IF(SerializeFMUstate, CAN_SERIALIZE);
     if ((w = valid_state(g, "fmi2SerializeFMUstate", FMUstate)) == NULL) return fmi2Error;
     if (serializedState == NULL) return reject(g, "fmi2SerializeFMUstate: serializedState is NULL");
     if (size < SER_HEADER + SER_TRAILER)
@@ -653,8 +650,7 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte s
     fmi2FMUstate fresh = NULL;
     unsigned st;
     fmi2Status r;
-    ENTER(DeSerializeFMUstate);
-    if (!check_can_serialize(g, "fmi2DeSerializeFMUstate")) return fmi2Error;
+    ENTER_IF(DeSerializeFMUstate, CAN_SERIALIZE);
     if (serializedState == NULL) return reject(g, "fmi2DeSerializeFMUstate: serializedState is NULL");
     if (FMUstate == NULL) return reject(g, "fmi2DeSerializeFMUstate: FMUstate is NULL");
     /* stepCanceled is never reached here */
@@ -682,10 +678,7 @@ FMI2_Export fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                                     size_t nKnown, const fmi2Real dvKnown[],
                                                     fmi2Real dvUnknown[]) {
     size_t i;
-    ENTER(GetDirectionalDerivative);
-    if (!capable(g, GUARD_PROVIDES_DIRECTIONAL_DERIVATIVE, "fmi2GetDirectionalDerivative",
-                 "providesDirectionalDerivative"))
-        return fmi2Error;
+    ENTER_IF(GetDirectionalDerivative, GUARD_PROVIDES_DIRECTIONAL_DERIVATIVE, "providesDirectionalDerivative");
     if ((nUnknown > 0 && (vUnknown_ref == NULL || dvUnknown == NULL)) ||
         (nKnown > 0 && (vKnown_ref == NULL || dvKnown == NULL)))
         return reject(g, "fmi2GetDirectionalDerivative: NULL array argument");
@@ -709,9 +702,7 @@ FMI2_Export fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2Va
                                                    size_t nvr, const fmi2Integer order[],
                                                    const fmi2Real value[]) {
     size_t i;
-    ENTER(SetRealInputDerivatives);
-    if (!capable(g, GUARD_CAN_INTERPOLATE_INPUTS, "fmi2SetRealInputDerivatives", "canInterpolateInputs"))
-        return fmi2Error;
+    ENTER_IF(SetRealInputDerivatives, GUARD_CAN_INTERPOLATE_INPUTS, "canInterpolateInputs");
     if (nvr == 0) return fmi2OK;
     if (vr == NULL || order == NULL || value == NULL)
         return reject(g, "fmi2SetRealInputDerivatives: NULL array argument");

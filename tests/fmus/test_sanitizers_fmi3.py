@@ -98,7 +98,7 @@ def test_a_defect_is_reported(built, tmp_path):
     target = fb.build_target("RoadNative3", tmp_path)
     api = target / "sources" / "fmi3_api.c"
     src = api.read_text()
-    broken = src.replace("core_free_states(&f->core, free_left_over);", "")
+    broken = src.replace("core_free_states(&f->core, NULL);", "")
     assert broken != src
     api.write_text(broken)
     from fmus.native.build import source_files

@@ -52,7 +52,6 @@ enum { FMI3_FUNCTIONS(MASK_OF) M_NONE = 0 };
 
 typedef struct {
     FmuCore core; /* first: the core's callbacks get it */
-    uint32_t magic;
     Slave *slave;
     fmi3InstanceEnvironment env;
     fmi3LogMessageCallback log;
@@ -89,10 +88,7 @@ static void from_slave(void *env, int status, const char *category, const char *
 #define reject(f, ...) ((fmi3Status)core_reject(&(f)->core, __VA_ARGS__))
 #define finish(f, r) ((fmi3Status)core_finish(&(f)->core, r))
 
-static Fmu3 *as_fmu(fmi3Instance instance) {
-    Fmu3 *f = (Fmu3 *)instance;
-    return (f != NULL && f->magic == FMU3_MAGIC) ? f : NULL;
-}
+#define as_fmu(instance) ((Fmu3 *)core_checked(instance, FMU3_MAGIC))
 
 #define ENTER_MASK(fname, mask)                                \
     Fmu3 *f = as_fmu(instance);                                \
@@ -201,7 +197,7 @@ FMI3_Export fmi3Instance fmi3InstantiateCoSimulation(
         REFUSE("requiredIntermediateVariables is NULL but nRequiredIntermediateVariables > 0");
     f = (Fmu3 *)calloc(1, sizeof *f);
     if (f == NULL) REFUSE("out of memory");
-    f->magic = FMU3_MAGIC;
+    f->core.magic = FMU3_MAGIC;
     f->env = instanceEnvironment;
     f->log = logMessage;
     core_init(&f->core, &FMI3, S_INST, loggingOn);
@@ -227,7 +223,7 @@ FMI3_Export void fmi3FreeInstance(fmi3Instance instance) {
      * the host did not free included */
     core_free_states(&f->core, NULL);
     slave_free(f->slave);
-    f->magic = 0;
+    f->core.magic = 0;
     free(f);
 }
 
@@ -444,7 +440,7 @@ FMI3_Export fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentComm
 }
 
 /* ------------------------------------------------------------------------------ FMU state */
-#define as_state(s) ((State3 *)core_state_of(s, STATE3_MAGIC))
+#define as_state(s) ((State3 *)core_checked(s, STATE3_MAGIC))
 
 /* the FMU state *FMUState (a new one if NULL), on this instance's list, with the FMI state and time it
  * restores; NULL after the rejection */

@@ -123,9 +123,8 @@ void core_own_state(FmuCore *core, FmuStateLink *w) {
     core->states = w;
 }
 
-FmuStateLink *core_state_of(void *p, uint32_t magic) {
-    FmuStateLink *w = (FmuStateLink *)p;
-    return (w != NULL && w->magic == magic) ? w : NULL;
+void *core_checked(void *p, uint32_t magic) {
+    return (p != NULL && *(const uint32_t *)p == magic) ? p : NULL;
 }
 
 void core_drop_state(FmuStateLink *w) {

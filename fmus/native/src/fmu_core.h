@@ -33,13 +33,14 @@ typedef struct {
 /* an FMU state on the list of the instance that made it (or last overwrote it); first in the shell's
  * struct, which is allocated with malloc */
 struct FmuStateLink {
+    uint32_t magic; /* the shell's, 0 once freed; first, as in FmuCore */
+    unsigned state; /* FMI state of the instance when the FMU state was taken */
     FmuStateLink *prev, *next;
     FmuCore *owner;
-    uint32_t magic; /* the shell's, 0 once freed */
-    unsigned state; /* FMI state of the instance when the FMU state was taken */
 };
 
 struct FmuCore {
+    uint32_t magic; /* the shell's, 0 once freed; first, so that an FMU state passed as an instance is told apart */
     const FmuVersion *ver;
     unsigned state;
     int worst;        /* worst status the model logged during the present call */
@@ -82,8 +83,8 @@ int core_check_categories(FmuCore *core, const char *fname, size_t n, const char
 
 /* ---- FMU states --------------------------------------------------------------------------------- */
 void core_own_state(FmuCore *core, FmuStateLink *link);
-/* p if it is an FMU state with this magic, else NULL */
-FmuStateLink *core_state_of(void *p, uint32_t magic);
+/* p if the instance or FMU state at p (both begin with their magic) has this magic, else NULL */
+void *core_checked(void *p, uint32_t magic);
 /* off its owner's list and freed */
 void core_drop_state(FmuStateLink *link);
 /* drops every state of the instance, after `release` (if not NULL) on each (fmiXFreeInstance frees those the
