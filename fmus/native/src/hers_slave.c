@@ -17,27 +17,17 @@
 #define int_at(v, var) AT(int32_t, v, var)
 #define cint_at(v, var) CAT(int32_t, v, var)
 
-static void template_msg(PyStr *msg, const char *const tpl[2], double x) {
+/* HersSlave.check for a Real: the message is the first failed check's template around repr(x) */
+int slave_check_real(const HersVar *v, double x, PyStr *msg) {
+    const char *const *tpl = NULL;
+    if (!isfinite(x)) tpl = v->msg_finite;
+    else if (v->positive && !(x > 0.0)) tpl = v->msg_positive;
+    else if ((v->has_lo && x < v->lo) || (v->has_hi && x > v->hi)) tpl = v->msg_range;
+    if (tpl == NULL) return 0;
     ps_cat(msg, tpl[0]);
     ps_repr(msg, x);
     ps_cat(msg, tpl[1]);
-}
-
-/* HersSlave.check for a Real */
-int slave_check_real(const HersVar *v, double x, PyStr *msg) {
-    if (!isfinite(x)) {
-        template_msg(msg, v->msg_finite, x);
-        return 1;
-    }
-    if (v->positive && !(x > 0.0)) {
-        template_msg(msg, v->msg_positive, x);
-        return 1;
-    }
-    if ((v->has_lo && x < v->lo) || (v->has_hi && x > v->hi)) {
-        template_msg(msg, v->msg_range, x);
-        return 1;
-    }
-    return 0;
+    return 1;
 }
 
 /* HersSlave.check for an Integer: `value not in allowed` */
