@@ -49,18 +49,12 @@ static void init_by_array(PyRandom *r, const uint32_t *key, int length) {
 
 static uint32_t genrand_uint32(PyRandom *r) {
     uint32_t y;
-    if (r->index >= PYRANDOM_N) {
+    if (r->index >= PYRANDOM_N) { /* the twist, indices mod N (the reference's three loops in one) */
         int kk;
-        for (kk = 0; kk < PYRANDOM_N - MT_M; kk++) {
-            y = (r->mt[kk] & UPPER_MASK) | (r->mt[kk + 1] & LOWER_MASK);
-            r->mt[kk] = r->mt[kk + MT_M] ^ (y >> 1) ^ ((y & 1u) ? MATRIX_A : 0u);
+        for (kk = 0; kk < PYRANDOM_N; kk++) {
+            y = (r->mt[kk] & UPPER_MASK) | (r->mt[(kk + 1) % PYRANDOM_N] & LOWER_MASK);
+            r->mt[kk] = r->mt[(kk + MT_M) % PYRANDOM_N] ^ (y >> 1) ^ ((y & 1u) ? MATRIX_A : 0u);
         }
-        for (; kk < PYRANDOM_N - 1; kk++) {
-            y = (r->mt[kk] & UPPER_MASK) | (r->mt[kk + 1] & LOWER_MASK);
-            r->mt[kk] = r->mt[kk + (MT_M - PYRANDOM_N)] ^ (y >> 1) ^ ((y & 1u) ? MATRIX_A : 0u);
-        }
-        y = (r->mt[PYRANDOM_N - 1] & UPPER_MASK) | (r->mt[0] & LOWER_MASK);
-        r->mt[PYRANDOM_N - 1] = r->mt[MT_M - 1] ^ (y >> 1) ^ ((y & 1u) ? MATRIX_A : 0u);
         r->index = 0;
     }
     y = r->mt[r->index++];
