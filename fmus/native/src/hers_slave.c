@@ -17,27 +17,17 @@
 #define int_at(v, var) AT(int32_t, v, var)
 #define cint_at(v, var) CAT(int32_t, v, var)
 
-static void template_msg(PyStr *msg, const char *const tpl[2], double x) {
+/* HersSlave.check for a Real: the message is the first failed check's template around repr(x) */
+int slave_check_real(const HersVar *v, double x, PyStr *msg) {
+    const char *const *tpl = NULL;
+    if (!isfinite(x)) tpl = v->msg_finite;
+    else if (v->positive && !(x > 0.0)) tpl = v->msg_positive;
+    else if ((v->has_lo && x < v->lo) || (v->has_hi && x > v->hi)) tpl = v->msg_range;
+    if (tpl == NULL) return 0;
     ps_cat(msg, tpl[0]);
     ps_repr(msg, x);
     ps_cat(msg, tpl[1]);
-}
-
-/* HersSlave.check for a Real */
-int slave_check_real(const HersVar *v, double x, PyStr *msg) {
-    if (!isfinite(x)) {
-        template_msg(msg, v->msg_finite, x);
-        return 1;
-    }
-    if (v->positive && !(x > 0.0)) {
-        template_msg(msg, v->msg_positive, x);
-        return 1;
-    }
-    if ((v->has_lo && x < v->lo) || (v->has_hi && x > v->hi)) {
-        template_msg(msg, v->msg_range, x);
-        return 1;
-    }
-    return 0;
+    return 1;
 }
 
 /* HersSlave.check for an Integer: `value not in allowed` */
@@ -298,6 +288,7 @@ static int state_problem(const SlaveState *st, PyStr *why) {
         const HersVar *v = &MODEL_VARIABLES[i];
         char buf[HERS_MSG_MAX];
         PyStr m;
+        int refused; /* by HersSlave.check, the message in buf */
         ps_init(&m, buf, sizeof buf);
         if (v->type == HV_REAL) {
             double x = *creal_at(&st->v, v);
@@ -306,10 +297,7 @@ static int state_problem(const SlaveState *st, PyStr *why) {
                 ps_repr(why, x);
                 return 1;
             }
-            if (v->causality != HC_OUTPUT && slave_check_real(v, x, &m)) {
-                PS_CATS(why, "the FMU state holds an invalid value: ", buf);
-                return 1;
-            }
+            refused = v->causality != HC_OUTPUT && slave_check_real(v, x, &m);
         } else {
             int32_t x = *cint_at(&st->v, v);
             if (v->type == HV_BOOLEAN && x != 0 && x != 1) {
@@ -317,10 +305,11 @@ static int state_problem(const SlaveState *st, PyStr *why) {
                 ps_long(why, x);
                 return 1;
             }
-            if (v->type == HV_INTEGER && v->causality != HC_OUTPUT && slave_check_integer(v, x, &m)) {
-                PS_CATS(why, "the FMU state holds an invalid value: ", buf);
-                return 1;
-            }
+            refused = v->type == HV_INTEGER && v->causality != HC_OUTPUT && slave_check_integer(v, x, &m);
+        }
+        if (refused) {
+            PS_CATS(why, "the FMU state holds an invalid value: ", buf);
+            return 1;
         }
     }
     if (!((st->ready == 0 || st->ready == 1) && isfinite(st->t0) &&
@@ -337,19 +326,13 @@ int slave_restore(Slave *S, const SlaveSnapshot *snap, const char *fname) {
     char buf[HERS_MSG_MAX];
     PyStr m;
     PyErr e;
+    int refused = snap == NULL || snap->magic != SLAVE_SNAPSHOT_MAGIC;
     ps_init(&m, buf, sizeof buf);
     PS_CATS(&m, S->name, ": ", fname, " refused: ");
-    if (snap == NULL || snap->magic != SLAVE_SNAPSHOT_MAGIC) {
-        ps_cat(&m, "not an FMU state of " MODEL_NAME);
-        slave_log(S, HS_ERROR, buf);
-        return HS_ERROR;
-    }
-    if (snap->problem[0] != '\0') {
-        ps_cat(&m, snap->problem);
-        slave_log(S, HS_ERROR, buf);
-        return HS_ERROR;
-    }
-    if (state_problem(&snap->st, &m)) {
+    if (refused) ps_cat(&m, "not an FMU state of " MODEL_NAME);
+    else if ((refused = snap->problem[0] != '\0')) ps_cat(&m, snap->problem);
+    else refused = state_problem(&snap->st, &m);
+    if (refused) {
         slave_log(S, HS_ERROR, buf);
         return HS_ERROR;
     }
