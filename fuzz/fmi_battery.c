@@ -22,8 +22,6 @@ int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
     return h_set(k, type, 1, &vr, values[type], 0, 0, 0);
 }
 
-int h_get_n(int k, int type, size_t n, const uint32_t *vrs) { return h_get(k, type, n, vrs, 0, 0, 0); }
-
 /* The calls both versions have, in battery_call: g 0-3 get, 4-7 set the main types; 8 an FMU state got, set
  * and freed, 9 serialized and deserialized; 10 debug logging; 11 NULL arrays; 12 NULL and 13 foreign states. */
 void battery_main_call(int g, const uint32_t *vr) {
@@ -97,7 +95,7 @@ static void battery_values(void) {
                 if (g_slot[0].state == ST_ERR && !h_simple(0, F_RESET)) break;
                 if (g_slot[0].state != states[si] && !bring_up(0, states[si])) break;
                 h_set_one(0, v->type, v->vr, v, sel);
-                if (g_slot[0].live && (g_slot[0].state & (ST_INIT | R.step))) h_get_n(0, v->type, 1, &v->vr);
+                if (g_slot[0].live && (g_slot[0].state & (ST_INIT | R.step))) h_get(0, v->type, 1, &v->vr, 0, 0, 0);
                 if (g_slot[0].live && g_slot[0].state == R.step) h_do_step(0, g_slot[0].t_next, 1e-3, 0, 0);
             }
             end_sequence();
@@ -221,7 +219,7 @@ static void one_cycle(void) {
     if (!bring_up(0, R.step)) host_die("cycle: initialization failed");
     for (i = 0; i < 10; i++) h_do_step(0, i * 1e-3, 1e-3, 0, 0);
     for (i = 0; i < M.n_by_type[T_REAL] && n < MAXN; i++) vr[n++] = M.vars[M.by_type[T_REAL][i]].vr;
-    if (n) h_get_n(0, T_REAL, n, vr);
+    if (n) h_get(0, T_REAL, n, vr, 0, 0, 0);
     if (R.cycle_state && M.can_get_set) h_get_state(0, 0, 0);
     h_simple(0, F_TERMINATE);
     end_sequence();

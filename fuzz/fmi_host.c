@@ -36,8 +36,6 @@ unsigned long engine_calls(unsigned long by_status[5]) {
 }
 
 /* ================================================================ failures */
-const char *host_identifier = "";
-
 static char g_trace[64][200]; /* the last calls, printed with a failure */
 static unsigned g_ntrace;
 static int g_verbose = -1; /* HERS_FUZZ_VERBOSE=1: print every call */
@@ -57,7 +55,7 @@ void host_trace_reset(void) { g_ntrace = 0; }
 void host_die(const char *fmt, ...) {
     va_list ap;
     unsigned i, first = g_ntrace > 64 ? g_ntrace - 64 : 0;
-    fprintf(stderr, "\n==%s-oracle== %s: the last calls were:\n", engine_tag, host_identifier);
+    fprintf(stderr, "\n==%s-oracle== %s: the last calls were:\n", engine_tag, M.identifier);
     for (i = first; i < g_ntrace; i++) fprintf(stderr, "  %s\n", g_trace[i % 64]);
     fprintf(stderr, "==%s-oracle== VIOLATION: ", engine_tag);
     va_start(ap, fmt);
@@ -115,6 +113,30 @@ Known *host_known_copy(const Known *src, int nvars) {
 }
 
 /* ================================================================ target.tbl */
+/* Decodes the hex text of target.tbl into out (at most cap - 1 bytes); "-" is the empty string. */
+static void unhex(const char *hex, char *out, size_t cap) {
+    size_t i = 0;
+    if (strcmp(hex, "-") == 0) {
+        out[0] = '\0';
+        return;
+    }
+    while (hex[0] && hex[1] && i + 1 < cap) {
+        unsigned v;
+        if (sscanf(hex, "%2x", &v) != 1) break;
+        out[i++] = (char)v;
+        hex += 2;
+    }
+    out[i] = '\0';
+}
+
+/* Index of s in names[0..n), or -1. */
+static int lookup(const char *s, const char *const *names, int n) {
+    int i;
+    for (i = 0; i < n; i++)
+        if (strcmp(s, names[i]) == 0) return i;
+    return -1;
+}
+
 Model M;
 
 static const char *const CAUS_NAMES[7] = {"parameter", "calculatedParameter", "input", "output", "local",
@@ -161,10 +183,10 @@ static void read_var(const char *path, const char *line, const char *const *type
     }
     v = &M.vars[M.nvars];
     memset(v, 0, sizeof *v);
-    v->type = host_lookup(b, type_names, ntypes);
-    v->causality = host_lookup(c, CAUS_NAMES, ncaus);
-    v->variability = host_lookup(d, VARIABILITY_NAMES, 5);
-    v->initial = host_lookup(e, INITIAL_NAMES, 4);
+    v->type = lookup(b, type_names, ntypes);
+    v->causality = lookup(c, CAUS_NAMES, ncaus);
+    v->variability = lookup(d, VARIABILITY_NAMES, 5);
+    v->initial = lookup(e, INITIAL_NAMES, 4);
     if (v->type < 0 && skip_unknown) return; /* Enumeration (an Int64 in FMI 3.0) and others: not driven */
     if (v->type < 0 || v->causality < 0 || v->variability < 0 || v->initial < 0)
         host_fail_setup("%s: bad line: %s", path, line);
@@ -174,14 +196,14 @@ static void read_var(const char *path, const char *line, const char *const *type
         if (v->type == T_STRING || strcmp(b, "Binary") == 0) {
             v->start_str = (char *)malloc(strlen(g) / 2 + 2);
             if (v->start_str == NULL) host_fail_setup("out of memory");
-            host_unhex(g, v->start_str, strlen(g) / 2 + 2);
+            unhex(g, v->start_str, strlen(g) / 2 + 2);
         } else {
             v->start = strtod(g, NULL);
         }
     }
     if (strcmp(h, "-") != 0) v->has_min = 1, v->min = strtod(h, NULL);
     if (strcmp(i2, "-") != 0) v->has_max = 1, v->max = strtod(i2, NULL);
-    host_unhex(n, v->name, sizeof v->name);
+    unhex(n, v->name, sizeof v->name);
     if (v->causality == CA_INDEPENDENT) M.time_index = M.nvars;
     if (v->causality == CA_STRUCTURAL) M.n_structural++;
     if (M.n_by_type[v->type] == MAX_VARS_PER_TYPE)
@@ -199,7 +221,6 @@ void host_read_table(const char *dir, int major, const char *const *type_names, 
     f = fopen(path, "r");
     if (f == NULL) host_fail_setup("cannot open %s", path);
     memset(&M, 0, sizeof M);
-    host_identifier = M.identifier;
     M.time_index = -1;
     snprintf(M.dir, sizeof M.dir, "%s", dir);
     while (fgets(line, sizeof line, f)) {
@@ -212,11 +233,11 @@ void host_read_table(const char *dir, int major, const char *const *type_names, 
             sscanf(line, "%*s %255s", M.identifier);
         } else if (strcmp(k, "guid") == 0) {
             sscanf(line, "%*s %4095s", a);
-            host_unhex(a, M.id, sizeof M.id);
+            unhex(a, M.id, sizeof M.id);
         } else if (strcmp(k, "flag") == 0) {
             read_flag(line);
         } else if (strcmp(k, "category") == 0) {
-            if (M.ncat < 16 && sscanf(line, "%*s %4095s", a) == 1) host_unhex(a, M.cats[M.ncat++], sizeof M.cats[0]);
+            if (M.ncat < 16 && sscanf(line, "%*s %4095s", a) == 1) unhex(a, M.cats[M.ncat++], sizeof M.cats[0]);
         } else if (strcmp(k, "var") == 0) {
             read_var(path, line, type_names, ntypes, ncaus, skip_unknown, &cap);
         } else if (strcmp(k, "option") == 0) {
@@ -244,30 +265,6 @@ int host_tracked(const EVar *v) {
     return (v->causality == CA_INPUT || v->causality == CA_PARAMETER) && v->variability != VA_CONSTANT;
 }
 
-/* ================================================================ target.tbl text */
-
-void host_unhex(const char *hex, char *out, size_t cap) {
-    size_t i = 0;
-    if (strcmp(hex, "-") == 0) {
-        out[0] = '\0';
-        return;
-    }
-    while (hex[0] && hex[1] && i + 1 < cap) {
-        unsigned v;
-        if (sscanf(hex, "%2x", &v) != 1) break;
-        out[i++] = (char)v;
-        hex += 2;
-    }
-    out[i] = '\0';
-}
-
-int host_lookup(const char *s, const char *const *names, int n) {
-    int i;
-    for (i = 0; i < n; i++)
-        if (strcmp(s, names[i]) == 0) return i;
-    return -1;
-}
-
 int host_is_utf8(const char *s) {
     const unsigned char *p = (const unsigned char *)s;
     while (*p) {
@@ -287,7 +284,8 @@ int host_is_utf8(const char *s) {
 }
 
 /* ================================================================ serialized states */
-void host_seal(uint8_t *d, size_t n, const char *id) {
+/* Recomputes the trailer of d (n >= 8 bytes) for id. */
+static void seal(uint8_t *d, size_t n, const char *id) {
     hers_put_be32(d + n - 8, hers_fnv1a(id));
     hers_put_be32(d + n - 4, hers_crc32(d, n - 4));
 }
@@ -351,7 +349,7 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
     case 4:
         if (e->magic && n > hd + tr) {
             buf[hd + arg % (n - hd - tr)] ^= (uint8_t)(x | 1u);
-            host_seal(buf, n, e->id);
+            seal(buf, n, e->id);
             out->forged = 1;
         } else if (n) {
             buf[arg % n] ^= (uint8_t)(x | 1u);
@@ -362,7 +360,7 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
         if (e->magic && n >= hd + tr) {
             unsigned w = (x & 0x80u) ? (1u << (arg % 10)) : arg;
             hers_put_be32(buf + 4, w);
-            host_seal(buf, n, e->id);
+            seal(buf, n, e->id);
             out->forged = 1;
             out->taken = e->state_of(w);
             out->bad_word = out->taken == 0;
@@ -372,7 +370,7 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
         }
         break;
     case 6:
-        if (e->magic && n >= hd + tr) host_seal(buf, n, e->other_id);
+        if (e->magic && n >= hd + tr) seal(buf, n, e->other_id);
         else if (n) buf[n - 1] ^= 0x01;
         out->corrupt = 1;
         break;
@@ -380,7 +378,7 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
         if (e->magic && n >= hd + tr) {
             memmove(buf + hd, buf + n - tr, tr);
             n = hd + tr;
-            host_seal(buf, n, e->id);
+            seal(buf, n, e->id);
             out->forged = 1;
         } else {
             n = n / 2;
@@ -392,7 +390,7 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
         if (e->magic && hd >= 16 && n >= hd + tr) {
             static const double odd[4] = {NAN, INFINITY, -INFINITY, 1e300};
             memcpy(buf + 8, &odd[arg % 4], 8);
-            host_seal(buf, n, e->id);
+            seal(buf, n, e->id);
             out->forged = 1;
         }
         break;
@@ -512,7 +510,7 @@ int32_t host_read_int(Reader *r, const EVar *v) {
 }
 
 /* ================================================================ leak per instantiate/free cycle */
-size_t host_heap_in_use(void) {
+static size_t heap_in_use(void) { /* live heap bytes (ASan's allocator, else mallinfo2) */
 #ifdef HAVE_ASAN
     return __sanitizer_get_current_allocated_bytes();
 #else
@@ -521,7 +519,7 @@ size_t host_heap_in_use(void) {
 #endif
 }
 
-long host_rss_kb(void) {
+static long rss_kb(void) { /* resident set size */
     FILE *f = fopen("/proc/self/statm", "r");
     long pages = 0, resident = 0;
     if (f == NULL) return 0;
@@ -535,11 +533,11 @@ double host_cycles(void (*cycle)(void), int warmup, int cycles, double *rss_per_
     size_t h0, h1;
     long r0, r1;
     for (i = 0; i < warmup; i++) cycle();
-    h0 = host_heap_in_use();
-    r0 = host_rss_kb();
+    h0 = heap_in_use();
+    r0 = rss_kb();
     for (i = 0; i < cycles; i++) cycle();
-    h1 = host_heap_in_use();
-    r1 = host_rss_kb();
+    h1 = heap_in_use();
+    r1 = rss_kb();
     if (rss_per_cycle) *rss_per_cycle = (double)(r1 - r0) * 1024.0 / cycles;
     return ((double)h1 - (double)h0) / cycles;
 }

@@ -124,9 +124,6 @@ Known *host_known_copy(const Known *src, int nvars); /* a deep copy (src NULL: n
 extern unsigned long host_calls, host_by_status[5];
 
 /* ---------------------------------------------------------------- failures */
-/* The modelIdentifier the violation report names (the engine points it at its model). */
-extern const char *host_identifier;
-
 /* Records a call in the ring of the last 64 calls (HERS_FUZZ_VERBOSE=1 also prints it). */
 void host_trace(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
@@ -138,13 +135,6 @@ void host_die(const char *fmt, ...) __attribute__((format(printf, 1, 2), noretur
 
 /* A setup failure (bad target, out of memory): prints the message and exits with status 2. */
 void host_fail_setup(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
-
-/* ---------------------------------------------------------------- target.tbl text */
-/* Decodes the hex text of target.tbl into out (at most cap - 1 bytes); "-" is the empty string. */
-void host_unhex(const char *hex, char *out, size_t cap);
-
-/* Index of s in names[0..n), or -1. */
-int host_lookup(const char *s, const char *const *names, int n);
 
 /* RFC 3629 UTF-8 (no overlong forms, no surrogates, at most U+10FFFF): what FMI strings are. */
 int host_is_utf8(const char *s);
@@ -164,9 +154,6 @@ typedef struct {
 
 /* An envelope's FMI state word -> oracle state: of_bit[i] if w is bit i (i < nbits), else 0 */
 int host_state_of_word(unsigned w, const int *of_bit, int nbits);
-
-/* Recomputes the trailer of d (n >= 8 bytes) for id. */
-void host_seal(uint8_t *d, size_t n, const char *id);
 
 /* 1 if d is a state in a valid envelope for e->id (never if e->magic is 0). */
 int host_sealed(const Envelope *e, const uint8_t *d, size_t n);
@@ -332,7 +319,6 @@ void h_version(void);
 int h_instantiate_default(int k, int logging); /* a co-simulation instance, valid arguments */
 int h_init(int k, int tol_def, double tol, double start, int stop_def, double stop); /* to initializationMode */
 int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel); /* hostile value sel (v: NULL) */
-int h_get_n(int k, int type, size_t n, const uint32_t *vrs);
 int engine_op(Reader *r, unsigned op, int k); /* the engine's own ops (0: not one) */
 void battery_call(int f, int si, const uint32_t vr[2]); /* call f in battery_state(si) (vr: of type f % 4) */
 void battery_blobs(void);     /* every mutation of the serialized state in blob 0 of state 0 */
@@ -387,32 +373,14 @@ int api_simple(void *c, int f);  /* the call f of one instance argument (h_simpl
 void api_after(int k, int f);    /* the oracle's transition after api_simple(f) succeeded (not terminate, reset) */
 int api_bad(void *c, int fn, void **st); /* call fn of h_bad on c (*st: what fmi2GetFMUstate returned) */
 const char *fn_name(int f);
-const char *st_name(int st);
 void begin(Slot *s); /* before a call on s: no message yet */
 /* The oracle's verdict on one call's status: 1 if it was allowed and OK or Warning.  expect_error: the
  * arguments are invalid by the contract. */
 int check(Slot *s, int f, int status, int expect_error, const char *what);
-/* May v be set in the oracle state?  0: no (fmi2Error / fmi3Error), 1: yes, 2: not judged */
-int host_may_set(const EVar *v, int state);
 /* A new instance in slot k (the old one freed): its name, callback mode and the instantiate's message
  * count; returns the instanceName to pass (name_mode 0 normal, 1 NULL, 2 empty, 3 long, 4 not UTF-8). */
 const char *host_new_instance(int k, int name_mode, int cb_mode, char *name, size_t cap);
 int host_instance_up(int k, void *c, int name_mode); /* after instantiate returned c (0: NULL) */
-/* n values of a main type as Known (bool_size: of the version's Boolean) */
-void host_as_known(int type, size_t n, const void *values, size_t bool_size, Known *out);
-/* What setting n values (vals, unless null_val) with function f must give (1: fmi2Error / fmi3Error);
- * *bad_utf8: a string is not UTF-8 */
-int host_set_expect(const Slot *s, int f, int type, size_t n, const uint32_t *vrs, const Known *vals,
-                    int null_vr, int null_val, int *bad_utf8);
-/* "name(slot k, n N[, nValues NV], vr[0] V[, value[0] X][, vr NULL][, value NULL])" (nv, vals: NULL for none) */
-void host_describe(char *what, size_t cap, const char *name, int k, size_t n, const size_t *nv, int type,
-                   const uint32_t *vrs, const Known *vals, int null_vr, int null_val);
-void *foreign_pointer(int which);
-/* after a set of n main-type values (vals: the values as Known) that succeeded (ok) or not */
-void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known *vals, int ok);
-/* after a get that succeeded: got[i] must read what was set last; extra(v, idx, i) first checks more */
-void host_check_read(const Slot *s, int type, size_t n, const uint32_t *vrs, const Known *got, const char *what,
-                     void (*extra)(const Slot *s, const EVar *v, int idx, const Known *got, const char *what));
 void host_drop_states(int free_odd_only); /* the end of a sequence: states, instances and blobs */
 
 /* ---------------------------------------------------------------- the battery (fmi_battery.c) */
@@ -430,12 +398,8 @@ enum { OP_INSTANTIATE, OP_FREE, OP_DEBUG, OP_SETUP, OP_EXIT, OP_TERMINATE, OP_RE
 extern const int engine_ops[];  /* op byte % engine_nops -> op */
 extern const int engine_nops;
 uint32_t pick_vr(Reader *r, int type);
-void host_run(const uint8_t *data, size_t size, int max_ops);
 
 /* ---------------------------------------------------------------- leak per instantiate/free cycle */
-size_t host_heap_in_use(void); /* live heap bytes (ASan's allocator, else mallinfo2) */
-long host_rss_kb(void);        /* resident set size */
-
 /* warmup calls of cycle, then cycles more: the live heap bytes grown per cycle (and the RSS bytes in
  * *rss_per_cycle unless NULL). */
 double host_cycles(void (*cycle)(void), int warmup, int cycles, double *rss_per_cycle);

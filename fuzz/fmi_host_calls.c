@@ -20,7 +20,7 @@ Blob g_blob[NBLOBS];
 /* ================================================================ the oracle */
 int host_any_fatal;
 
-const char *st_name(int s) {
+static const char *st_name(int s) {
     switch (s) {
     case ST_INST: return "instantiated";
     case ST_INIT: return "initializationMode";
@@ -70,7 +70,8 @@ int check(Slot *s, int f, int st, int expect_error, const char *what) {
     return allowed && st <= 1; /* fmi3Discard: "the FMU is in the same state as before the call" */
 }
 
-int host_may_set(const EVar *v, int state) {
+/* May v be set in the oracle state?  0: no (fmi2Error / fmi3Error), 1: yes, 2: not judged */
+static int may_set(const EVar *v, int state) {
     if (v->variability == VA_CONSTANT || v->causality == CA_INDEPENDENT) return 0;
     if (v->causality == CA_STRUCTURAL) return 2; /* configuration mode: not driven */
     if (state == ST_INST) return v->causality == CA_INPUT || v->initial == IN_EXACT || v->initial == IN_APPROX;
@@ -224,7 +225,8 @@ int host_step_expect(const Slot *s, double t, double h) {
 }
 
 /* ================================================================ values set and read */
-void host_as_known(int type, size_t n, const void *values, size_t bool_size, Known *out) {
+/* n values of a main type as Known (bool_size: of the version's Boolean) */
+static void as_known(int type, size_t n, const void *values, size_t bool_size, Known *out) {
     size_t i;
     memset(out, 0, n * sizeof *out);
     for (i = 0; i < n; i++) {
@@ -235,8 +237,10 @@ void host_as_known(int type, size_t n, const void *values, size_t bool_size, Kno
     }
 }
 
-int host_set_expect(const Slot *s, int f, int type, size_t n, const uint32_t *vrs, const Known *vals,
-                    int null_vr, int null_val, int *bad_utf8) {
+/* What setting n values (vals, unless null_val) with function f must give (1: fmi2Error / fmi3Error);
+ * *bad_utf8: a string is not UTF-8 */
+static int set_expect(const Slot *s, int f, int type, size_t n, const uint32_t *vrs, const Known *vals,
+                      int null_vr, int null_val, int *bad_utf8) {
     int expect_error = n > 0 && (null_vr || null_val);
     size_t i;
     *bad_utf8 = 0;
@@ -245,15 +249,16 @@ int host_set_expect(const Slot *s, int f, int type, size_t n, const uint32_t *vr
     if (*bad_utf8 && M.utf8) expect_error = 1;
     for (i = 0; i < n && !null_vr; i++) {
         const EVar *v = host_var_of(type, vrs[i], NULL);
-        if (v == NULL || ((s->state & FN[f].mask) && host_may_set(v, s->state) == 0)) expect_error = 1;
+        if (v == NULL || ((s->state & FN[f].mask) && may_set(v, s->state) == 0)) expect_error = 1;
         if (!null_val && type == T_REAL && !isfinite(vals[i].r)) expect_error = 1;
         if (!null_val && type == T_STRING && vals[i].s == NULL) expect_error = 1;
     }
     return expect_error;
 }
 
-void host_describe(char *what, size_t cap, const char *name, int k, size_t n, const size_t *nv, int type,
-                   const uint32_t *vrs, const Known *vals, int null_vr, int null_val) {
+/* "name(slot k, n N[, nValues NV], vr[0] V[, value[0] X][, vr NULL][, value NULL])" (nv, vals: NULL for none) */
+static void describe(char *what, size_t cap, const char *name, int k, size_t n, const size_t *nv, int type,
+                     const uint32_t *vrs, const Known *vals, int null_vr, int null_val) {
     char nvs[40] = "", val[48] = "";
     if (nv) snprintf(nvs, sizeof nvs, ", nValues %lu", (unsigned long)*nv);
     if (vals)
@@ -264,7 +269,8 @@ void host_describe(char *what, size_t cap, const char *name, int k, size_t n, co
              n && !null_vr ? (unsigned)vrs[0] : 0u, val, null_vr ? ", vr NULL" : "", null_val ? ", value NULL" : "");
 }
 
-void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known *vals, int ok) {
+/* after a set of n main-type values (vals: the values as Known) that succeeded (ok) or not */
+static void remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known *vals, int ok) {
     size_t i, j;
     for (i = 0; i < n; i++) {
         int idx;
@@ -295,8 +301,9 @@ void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known
             }
 }
 
-void host_check_read(const Slot *s, int type, size_t n, const uint32_t *vrs, const Known *got, const char *what,
-                     void (*extra)(const Slot *s, const EVar *v, int idx, const Known *got, const char *what)) {
+/* after a get that succeeded: got[i] must read what was set last; extra(v, idx, i) first checks more */
+static void check_read(const Slot *s, int type, size_t n, const uint32_t *vrs, const Known *got, const char *what,
+                       void (*extra)(const Slot *s, const EVar *v, int idx, const Known *got, const char *what)) {
     size_t i;
     for (i = 0; i < n; i++) {
         int idx;
@@ -345,10 +352,10 @@ int h_set(int k, int type, size_t n, const uint32_t *vrs, const void *values, in
     Known vals[MAXN];
     char what[200];
     if (!s->live) return 0;
-    if (!null_val) host_as_known(type, n, values, R.bool_size, vals);
-    expect_error = host_set_expect(s, R.set_fn[type], type, n, vrs, vals, null_vr, null_val, &bad_utf8);
+    if (!null_val) as_known(type, n, values, R.bool_size, vals);
+    expect_error = set_expect(s, R.set_fn[type], type, n, vrs, vals, null_vr, null_val, &bad_utf8);
     if (nvalues_delta != 0) expect_error = 1; /* every variable is a scalar (the table has no dimensions) */
-    host_describe(what, sizeof what, R.set_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, vals, null_vr,
+    describe(what, sizeof what, R.set_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, vals, null_vr,
                   null_val);
     begin(s);
     r = api_set(s->c, type, null_vr ? NULL : vrs, n, null_val ? NULL : values, nv);
@@ -356,7 +363,7 @@ int h_set(int k, int type, size_t n, const uint32_t *vrs, const void *values, in
     ok = check(s, R.set_fn[type], r, expect_error, what);
     if (null_vr || null_val || !s->live) return ok;
     if (r == 2 && !R.discard_state) return ok; /* "in the same state as before the call": nothing was set */
-    host_remember(s, type, n, vrs, vals, ok);
+    remember(s, type, n, vrs, vals, ok);
     return ok;
 }
 
@@ -375,14 +382,14 @@ int h_get(int k, int type, size_t n, const uint32_t *vrs, int null_vr, int null_
     if (nvalues_delta != 0) expect_error = 1;
     for (i = 0; i < n && !null_vr; i++)
         if (host_var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
-    host_describe(what, sizeof what, R.get_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, NULL, null_vr,
+    describe(what, sizeof what, R.get_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, NULL, null_vr,
                   null_val);
     begin(s);
     ok = check(s, R.get_fn[type], api_get(s->c, type, null_vr ? NULL : vrs, n, null_val ? NULL : arrays[type], nv),
                expect_error, what);
     if (!ok || null_vr || null_val) return ok;
-    host_as_known(type, n, arrays[type], R.bool_size, got);
-    host_check_read(s, type, n, vrs, got, what, R.check_read);
+    as_known(type, n, arrays[type], R.bool_size, got);
+    check_read(s, type, n, vrs, got, what, R.check_read);
     return ok;
 }
 
@@ -394,7 +401,7 @@ static int free_state_slot(void) {
     return -1;
 }
 
-void *foreign_pointer(int which) {
+static void *foreign_pointer(int which) {
     static uint64_t zeros[64];
     int k;
     if (which == 1) return zeros;
@@ -826,22 +833,17 @@ static void run_op(Reader *r) {
 
 const char *engine_identifier(void) { return M.identifier; }
 
-void engine_run(const uint8_t *data, size_t size, int max_ops) { host_run(data, size, max_ops); }
+void engine_run(const uint8_t *data, size_t size, int max_ops) {
+    Reader r = {data, size, 0};
+    int ops = 0;
+    host_trace_reset();
+    while (r.i < r.n && ops++ < max_ops) run_op(&r);
+    end_sequence();
+}
 
 /* load everything the first instance loads (the guard's inner library, Python) before fuzzing, so that
  * coverage counters and one-time allocations are not attributed to the first input (OP_BRING_UP, the last op) */
 void engine_warm_up(void) {
     const uint8_t in[3] = {(uint8_t)(engine_nops - 1), 0, 0};
-    host_run(in, 3, 8);
-}
-
-void host_run(const uint8_t *data, size_t size, int max_ops) {
-    Reader r;
-    int ops = 0;
-    r.p = data;
-    r.n = size;
-    r.i = 0;
-    host_trace_reset();
-    while (r.i < r.n && ops++ < max_ops) run_op(&r);
-    end_sequence();
+    engine_run(in, 3, 8);
 }
