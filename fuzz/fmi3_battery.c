@@ -76,20 +76,7 @@ void battery_blobs(void) {
         }
         if (!g_slot[0].live) bring_up(0, ST_STEP), h_get_state(0, 0, 0);
     }
-    for (i = 0; g_slot[0].live && i < 2; i++) {
-        h_serialize(0, 0, 1, -1 - (int)i);
-        h_serialize(0, 0, 1, 7);
-        h_serialize(0, 0, 1, 1 << 20);
-        h_serialize(0, 0, 1, TINY + 8);
-        h_serialize(0, 0, 1, BAD_STATE);
-        h_serialize(0, 0, 1, BAD_STATE + 1);
-        h_serialize(0, 0, 1, NULL_BUF);
-        h_ser_size(0, 0, 1, NULL);
-        h_ser_size(0, 0, 2, NULL);
-        h_ser_size(0, 0, 3, NULL);
-        h_get_state(0, 1, 2);
-        if (g_state[0].used) h_set_state(0, 0, 0);
-    }
+    battery_serialize_cases();
 }
 
 /* Several instances side by side, a state of one used with another, frees in every order. */

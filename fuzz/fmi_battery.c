@@ -166,6 +166,25 @@ static void battery_states(void) {
     end_sequence();
 }
 
+/* The serialized state of state 0 into buffers too small, too large or NULL, of NULL and foreign states, and
+ * the size asked with NULL arguments, twice (the end of battery_blobs). */
+void battery_serialize_cases(void) {
+    int i;
+    for (i = 0; g_slot[0].live && i < 2; i++) {
+        h_serialize(0, 0, 1, -1 - i);
+        h_serialize(0, 0, 1, 7);
+        h_serialize(0, 0, 1, 1 << 20); /* pythonfmu copied this much out of a 100-byte state */
+        h_serialize(0, 0, 1, TINY + 8);
+        h_serialize(0, 0, 1, BAD_STATE);
+        h_serialize(0, 0, 1, BAD_STATE + 1);
+        if (R.null_buf) h_serialize(0, 0, 1, NULL_BUF), h_ser_size(0, 0, 1, NULL);
+        h_ser_size(0, 0, 2, NULL);
+        h_ser_size(0, 0, 3, NULL);
+        h_get_state(0, 1, 2);
+        h_set_state(0, 0, 0); /* nothing if state 0 went with a failed overwrite */
+    }
+}
+
 /* Several instances side by side, a state of one used with another, frees in every order (a battery_instances
  * begins with it); the second instance steps at its next time (NaN after the state) or at 0 (t_zero). */
 void battery_side_by_side(int t_zero) {

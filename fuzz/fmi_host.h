@@ -261,7 +261,7 @@ typedef struct {
     int size_twice;        /* ask the serialized size twice: an exact-size rule needs one answer */
     int small_refused;     /* a buffer smaller than the size must be refused */
     int sealed_written;    /* every blob written must be in a valid envelope */
-    int null_buf;          /* serializedState NULL is among the serialize cases */
+    int null_buf;          /* serializedState NULL (and the size's NULL) is among the serialize cases */
     int bad_word_any;      /* a resealed state with no valid FMI state word is refused, whatever made it */
     int taint_forged;      /* an accepted forged state is unpredictable too */
     int mutations;         /* OP_DESERIALIZE: mutations 0 .. mutations - 1 */
@@ -389,6 +389,7 @@ int bring_up(int k, int to); /* a new instance in oracle state `to` (0: it did n
 void battery_side_by_side(int t_zero); /* instances side by side (t_zero: the last step at 0, not t_next) */
 void battery_main_call(int g, const uint32_t *vr); /* the calls both versions have, g 0-13 */
 void battery_bad(void);                /* NULL and foreign instances, fmi*GetVersion */
+void battery_serialize_cases(void);    /* serialize and its size with odd buffers and states (battery_blobs) */
 
 /* ---------------------------------------------------------------- the decoder */
 /* the ops both versions decode alike; an engine lists its ops by these numbers (its own from OP_OWN) */
