@@ -145,17 +145,16 @@ static const char *const VARIABILITY_NAMES[5] = {"constant", "fixed", "tunable",
 static const char *const INITIAL_NAMES[4] = {"-", "exact", "approx", "calculated"}; /* "-": none */
 
 static void read_flag(const char *line) {
+    static const char *const names[8] = {"canGetAndSetFMUstate", "canSerializeFMUstate",
+                                         "providesDirectionalDerivative", "canInterpolateInputs",
+                                         "maxOutputDerivativeOrder", "hasEventMode", "modelExchange",
+                                         "scheduledExecution"};
+    int *const flags[8] = {&M.can_get_set, &M.can_serialize, &M.provides_dd, &M.can_interpolate, &M.max_out_der,
+                           &M.has_event_mode, &M.has_me, &M.has_se};
     char a[64];
-    int v = 0;
+    int v = 0, i;
     sscanf(line, "%*s %63s %d", a, &v);
-    if (strcmp(a, "canGetAndSetFMUstate") == 0) M.can_get_set = v;
-    else if (strcmp(a, "canSerializeFMUstate") == 0) M.can_serialize = v;
-    else if (strcmp(a, "providesDirectionalDerivative") == 0) M.provides_dd = v;
-    else if (strcmp(a, "canInterpolateInputs") == 0) M.can_interpolate = v;
-    else if (strcmp(a, "maxOutputDerivativeOrder") == 0) M.max_out_der = v;
-    else if (strcmp(a, "hasEventMode") == 0) M.has_event_mode = v;
-    else if (strcmp(a, "modelExchange") == 0) M.has_me = v;
-    else if (strcmp(a, "scheduledExecution") == 0) M.has_se = v;
+    if ((i = lookup(a, names, 8)) >= 0) *flags[i] = v;
 }
 
 static void read_option(const char *line) {
@@ -423,15 +422,10 @@ double host_real_value(unsigned sel, const EVar *v, const uint8_t raw[8]) {
 }
 
 int32_t host_int_value(unsigned sel, const EVar *v, const uint8_t raw[4]) {
+    static const int32_t fixed[7] = {0, 1, -1, 2, 42, INT32_MAX, INT32_MIN};
     int32_t x;
+    if (sel % 12 < 7) return fixed[sel % 12];
     switch (sel % 12) {
-    case 0: return 0;
-    case 1: return 1;
-    case 2: return -1;
-    case 3: return 2;
-    case 4: return 42;
-    case 5: return INT32_MAX;
-    case 6: return INT32_MIN;
     case 7: return v && v->has_start ? (int32_t)v->start : 3;
     case 8: return v && v->has_min && v->min > INT32_MIN ? (int32_t)v->min - 1 : -7;
     case 9: return v && v->has_max && v->max < INT32_MAX ? (int32_t)v->max + 1 : 7;

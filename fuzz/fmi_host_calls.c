@@ -131,18 +131,14 @@ int host_instance_up(int k, void *c, int name_mode) {
     return 1;
 }
 
-
-static void drop_states_of(int k) {
-    int j;
-    for (j = 0; j < NSTATES; j++)
-        if (g_state[j].used && g_state[j].owner == k) {
-            host_known_free(g_state[j].snap, M.nvars);
-            memset(&g_state[j], 0, sizeof g_state[j]);
-        }
+static void forget_state(HState *h) {
+    host_known_free(h->snap, M.nvars);
+    memset(h, 0, sizeof *h);
 }
 
 void h_free_instance(int k) {
     Slot *s = &g_slot[k];
+    int j;
     if (!s->live) return;
     begin(s);
     api_free_instance(s->c);
@@ -150,7 +146,8 @@ void h_free_instance(int k) {
     host_trace("%s(slot %d) [%s]", fn_name(F_FREE), k, st_name(s->state));
     /* fmi2FreeInstance / fmi3FreeInstance free all the memory the FMU's functions allocated (FMI 2.0
      * section 2.1.5, FMI 3.0 section 2.3.1), so the FMU states the host did not free are gone as well */
-    drop_states_of(k);
+    for (j = 0; j < NSTATES; j++)
+        if (g_state[j].used && g_state[j].owner == k) forget_state(&g_state[j]);
     host_known_free(s->known, M.nvars);
     memset(s, 0, sizeof *s);
 }
@@ -278,8 +275,7 @@ static void remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Kno
         Known *kn;
         if (v == NULL || !host_tracked(v)) continue;
         kn = &s->known[idx];
-        free(kn->s);
-        memset(kn, 0, sizeof *kn);
+        host_known_clear(kn, 1);
         if (!ok) continue; /* not applied, or partly: unknown */
         *kn = vals[i];
         kn->known = 1;
@@ -294,10 +290,7 @@ static void remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Kno
         for (j = i + 1; j < n; j++)
             if (vrs[i] == vrs[j]) {
                 int idx;
-                if (host_var_of(type, vrs[i], &idx) && host_tracked(&M.vars[idx])) {
-                    free(s->known[idx].s);
-                    memset(&s->known[idx], 0, sizeof(Known));
-                }
+                if (host_var_of(type, vrs[i], &idx) && host_tracked(&M.vars[idx])) host_known_clear(&s->known[idx], 1);
             }
 }
 
@@ -408,11 +401,6 @@ static void *foreign_pointer(int which) {
     for (k = 0; k < NSLOTS; k++)
         if (g_slot[k].live) return g_slot[k].c; /* an instance is not a state */
     return zeros;
-}
-
-static void forget_state(HState *h) {
-    host_known_free(h->snap, M.nvars);
-    memset(h, 0, sizeof *h);
 }
 
 int h_get_state(int k, int j, int mode) {
