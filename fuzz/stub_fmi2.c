@@ -39,27 +39,28 @@ typedef struct { fmi2ValueReference vr; unsigned char causality, variability, in
 #define INST_MAGIC 0x53544231u  /* "STB1" */
 #define STATE_MAGIC 0x53545331u /* "STS1" */
 
-typedef struct StubInst {
-    unsigned magic;
-    struct StubInst *next;
-    fmi2CallbackFunctions cb; /* a copy: the guard's struct goes away with the guard's instance */
-    int fatal;
+/* what an instance holds and a state keeps: the time and the variables of each type, by index */
+typedef struct {
     double time;
     double *r;
     fmi2Integer *i;
     fmi2Boolean *b;
     char **s;
+} Values;
+
+typedef struct StubInst {
+    unsigned magic;
+    struct StubInst *next;
+    fmi2CallbackFunctions cb; /* a copy: the guard's struct goes away with the guard's instance */
+    int fatal;
+    Values v;
 } StubInst;
 
 typedef struct StubState {
     unsigned magic;
     struct StubState *next;
     fmi2CallbackFreeMemory free_memory;
-    double time;
-    double *r;
-    fmi2Integer *i;
-    fmi2Boolean *b;
-    char **s;
+    Values v;
 } StubState;
 
 static StubInst *g_insts;
@@ -202,38 +203,37 @@ static char *copy_string(const fmi2CallbackFunctions *cb, const char *s) {
     return d;
 }
 
-static void free_values(fmi2CallbackFreeMemory fr, double *r, fmi2Integer *i, fmi2Boolean *b, char **s) {
+static void free_values(fmi2CallbackFreeMemory fr, Values *v) {
     size_t k;
-    for (k = 0; s && k < guard_nvars[T_STRING]; k++) fr(s[k]);
-    fr(r), fr(i), fr(b), fr(s);
+    for (k = 0; v->s && k < guard_nvars[T_STRING]; k++) fr(v->s[k]);
+    fr(v->r), fr(v->i), fr(v->b), fr(v->s);
 }
 
-static int alloc_values(const fmi2CallbackFunctions *cb, double **r, fmi2Integer **i, fmi2Boolean **b,
-                        char ***s) {
+static int alloc_values(const fmi2CallbackFunctions *cb, Values *v) {
     size_t k;
-    *r = (double *)alloc_(cb, guard_nvars[T_REAL], sizeof **r);
-    *i = (fmi2Integer *)alloc_(cb, guard_nvars[T_INTEGER], sizeof **i);
-    *b = (fmi2Boolean *)alloc_(cb, guard_nvars[T_BOOLEAN], sizeof **b);
-    *s = (char **)alloc_(cb, guard_nvars[T_STRING] + 1, sizeof **s);
-    if (!*r || !*i || !*b || !*s) return 0;
+    v->r = (double *)alloc_(cb, guard_nvars[T_REAL], sizeof *v->r);
+    v->i = (fmi2Integer *)alloc_(cb, guard_nvars[T_INTEGER], sizeof *v->i);
+    v->b = (fmi2Boolean *)alloc_(cb, guard_nvars[T_BOOLEAN], sizeof *v->b);
+    v->s = (char **)alloc_(cb, guard_nvars[T_STRING] + 1, sizeof *v->s);
+    if (!v->r || !v->i || !v->b || !v->s) return 0;
     for (k = 0; k < guard_nvars[T_STRING]; k++)
-        if (((*s)[k] = copy_string(cb, "")) == NULL) return 0;
+        if ((v->s[k] = copy_string(cb, "")) == NULL) return 0;
     return 1;
 }
 
 static void defaults(StubInst *p) {
     size_t k;
-    for (k = 0; k < guard_nvars[T_REAL]; k++) p->r[k] = 0.0;
-    for (k = 0; k < guard_nvars[T_INTEGER]; k++) p->i[k] = 0;
-    for (k = 0; k < guard_nvars[T_BOOLEAN]; k++) p->b[k] = fmi2False;
+    for (k = 0; k < guard_nvars[T_REAL]; k++) p->v.r[k] = 0.0;
+    for (k = 0; k < guard_nvars[T_INTEGER]; k++) p->v.i[k] = 0;
+    for (k = 0; k < guard_nvars[T_BOOLEAN]; k++) p->v.b[k] = fmi2False;
     for (k = 0; k < guard_nvars[T_STRING]; k++) {
         char *e = copy_string(&p->cb, "");
         if (e) {
-            p->cb.freeMemory(p->s[k]);
-            p->s[k] = e;
+            p->cb.freeMemory(p->v.s[k]);
+            p->v.s[k] = e;
         }
     }
-    p->time = 0.0;
+    p->v.time = 0.0;
 }
 
 /* ------------------------------------------------------------------ control */
@@ -248,14 +248,14 @@ STUB_EXPORT void stub_live(int *instances, int *states, int *saw_fatal) {
 
 static void free_state_(StubState *q) {
     q->magic = 0;
-    free_values(q->free_memory, q->r, q->i, q->b, q->s);
+    free_values(q->free_memory, &q->v);
     q->free_memory(q);
 }
 
 static void free_inst_(StubInst *p) {
     fmi2CallbackFreeMemory fr = p->cb.freeMemory;
     p->magic = 0;
-    free_values(fr, p->r, p->i, p->b, p->s);
+    free_values(fr, &p->v);
     fr(p);
 }
 
@@ -303,8 +303,8 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     p = (StubInst *)f->allocateMemory(1, sizeof *p);
     if (p == NULL) return NULL;
     p->cb = *f;
-    if (!alloc_values(&p->cb, &p->r, &p->i, &p->b, &p->s)) {
-        free_values(p->cb.freeMemory, p->r, p->i, p->b, p->s);
+    if (!alloc_values(&p->cb, &p->v)) {
+        free_values(p->cb.freeMemory, &p->v);
         p->cb.freeMemory(p);
         return NULL;
     }
@@ -329,7 +329,7 @@ FMI2_Export fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean td, fmi2
     StubInst *p = inst_of(c, "fmi2SetupExperiment");
     (void)td, (void)tol, (void)sd, (void)stop;
     if (!isfinite(start)) broken("fmi2SetupExperiment", "forwarded a non-finite start time");
-    p->time = start;
+    p->v.time = start;
     return with_fault(p, take_fault(K_SETUP), fmi2OK);
 }
 
@@ -354,7 +354,7 @@ STUB_SIMPLE(Reset, K_TERMINATE_RESET, defaults(p))
         StubInst *p = inst_of(c, "fmi2Get" #T);                                                        \
         size_t k;                                                                                      \
         if (nvr > 0 && (vr == NULL || value == NULL)) broken("fmi2Get" #T, "forwarded a NULL array");  \
-        for (k = 0; k < nvr; k++) value[k] = p->FIELD[index_of(TYPE, vr[k], "fmi2Get" #T)];            \
+        for (k = 0; k < nvr; k++) value[k] = p->v.FIELD[index_of(TYPE, vr[k], "fmi2Get" #T)];          \
         return with_fault(p, take_fault(K_GET), fmi2OK);                                               \
     }
 STUB_GET(Real, fmi2Real, T_REAL, r)
@@ -370,7 +370,7 @@ STUB_GET(String, fmi2String, T_STRING, s)
         if (nvr > 0 && (vr == NULL || value == NULL)) broken("fmi2Set" #T, "forwarded a NULL array");  \
         for (k = 0; k < nvr; k++) {                                                                    \
             if (!(CHECK)) broken("fmi2Set" #T, "forwarded a non-finite value");                        \
-            p->FIELD[index_of(TYPE, vr[k], "fmi2Set" #T)] = VALUE;                                     \
+            p->v.FIELD[index_of(TYPE, vr[k], "fmi2Set" #T)] = VALUE;                                   \
         }                                                                                              \
         return with_fault(p, take_fault(K_SET), fmi2OK);                                               \
     }
@@ -389,8 +389,8 @@ FMI2_Export fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference v
         if (value[k] == NULL) broken("fmi2SetString", "forwarded a NULL string");
         d = copy_string(&p->cb, value[k]);
         if (d == NULL) return fmi2Error;
-        p->cb.freeMemory(p->s[idx]);
-        p->s[idx] = d;
+        p->cb.freeMemory(p->v.s[idx]);
+        p->v.s[idx] = d;
     }
     return with_fault(p, take_fault(K_SET), fmi2OK);
 }
@@ -401,12 +401,12 @@ static StubState *new_state(StubInst *p) {
     size_t k;
     if (q == NULL) return NULL;
     q->free_memory = p->cb.freeMemory;
-    if (!alloc_values(&p->cb, &q->r, &q->i, &q->b, &q->s)) {
-        free_values(q->free_memory, q->r, q->i, q->b, q->s);
+    if (!alloc_values(&p->cb, &q->v)) {
+        free_values(q->free_memory, &q->v);
         q->free_memory(q);
         return NULL;
     }
-    for (k = 0; k < guard_nvars[T_STRING]; k++) q->free_memory(q->s[k]), q->s[k] = NULL;
+    for (k = 0; k < guard_nvars[T_STRING]; k++) q->free_memory(q->v.s[k]), q->v.s[k] = NULL;
     q->magic = STATE_MAGIC;
     q->next = g_states;
     g_states = q;
@@ -422,27 +422,22 @@ static void unlink_state(StubState *q) {
         }
 }
 
-/* The time and values of an instance or a state into another's (the macro names the fields): each string
- * copied with cb, the old one freed with fr; 0 if a copy failed (that string stays as it was). */
-static int copy_values(double *t, double *r, fmi2Integer *i, fmi2Boolean *b, char **s, double t0, const double *r0,
-                       const fmi2Integer *i0, const fmi2Boolean *b0, char *const *s0, const fmi2CallbackFunctions *cb,
-                       fmi2CallbackFreeMemory fr) {
+/* The values of an instance or a state into another's: each string copied with cb, the old one freed with fr;
+ * 0 if a copy failed (that string stays as it was). */
+static int copy_values(Values *d, const Values *src, const fmi2CallbackFunctions *cb, fmi2CallbackFreeMemory fr) {
     size_t k;
-    *t = t0;
-    memcpy(r, r0, guard_nvars[T_REAL] * sizeof *r);
-    memcpy(i, i0, guard_nvars[T_INTEGER] * sizeof *i);
-    memcpy(b, b0, guard_nvars[T_BOOLEAN] * sizeof *b);
+    d->time = src->time;
+    memcpy(d->r, src->r, guard_nvars[T_REAL] * sizeof *d->r);
+    memcpy(d->i, src->i, guard_nvars[T_INTEGER] * sizeof *d->i);
+    memcpy(d->b, src->b, guard_nvars[T_BOOLEAN] * sizeof *d->b);
     for (k = 0; k < guard_nvars[T_STRING]; k++) {
-        char *d = copy_string(cb, s0[k]);
-        if (d == NULL) return 0;
-        fr(s[k]);
-        s[k] = d;
+        char *t = copy_string(cb, src->s[k]);
+        if (t == NULL) return 0;
+        fr(d->s[k]);
+        d->s[k] = t;
     }
     return 1;
 }
-#define COPY_VALUES(dst, src, cb, fr)                                                                      \
-    copy_values(&(dst)->time, (dst)->r, (dst)->i, (dst)->b, (dst)->s, (src)->time, (src)->r, (src)->i, (src)->b, \
-                (src)->s, cb, fr)
 
 /* Creates a state, or not, as the armed fault says; *out is set unless E_NULL_RESULT. */
 static fmi2Status state_result(StubInst *p, int effect, StubState *q, fmi2FMUstate *out) {
@@ -467,14 +462,14 @@ FMI2_Export fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *s) {
     if (s == NULL) broken("fmi2GetFMUstate", "forwarded a NULL FMUstate pointer");
     if (*s != NULL) broken("fmi2GetFMUstate", "asked to overwrite a state (the guard always asks for a new one)");
     q = new_state(p);
-    if (q == NULL || !COPY_VALUES(q, p, &p->cb, q->free_memory)) return fmi2Error;
+    if (q == NULL || !copy_values(&q->v, &p->v, &p->cb, q->free_memory)) return fmi2Error;
     return state_result(p, effect, q, s);
 }
 
 FMI2_Export fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate s) {
     StubInst *p = inst_of(c, "fmi2SetFMUstate");
     StubState *q = state_of(s, "fmi2SetFMUstate");
-    if (!COPY_VALUES(p, q, &p->cb, p->cb.freeMemory)) return fmi2Error;
+    if (!copy_values(&p->v, &q->v, &p->cb, p->cb.freeMemory)) return fmi2Error;
     return with_fault(p, take_fault(K_SET_STATE), fmi2OK);
 }
 
@@ -493,7 +488,7 @@ FMI2_Export fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *s) {
  * strings as u32 length + bytes; all little-endian as in memory */
 static size_t serialized_size(const StubState *q) {
     size_t n = 4 + 16 + 8 + guard_nvars[T_REAL] * 8 + guard_nvars[T_INTEGER] * 4 + guard_nvars[T_BOOLEAN] * 4, k;
-    for (k = 0; k < guard_nvars[T_STRING]; k++) n += 4 + strlen(q->s[k]);
+    for (k = 0; k < guard_nvars[T_STRING]; k++) n += 4 + strlen(q->v.s[k]);
     return n;
 }
 
@@ -531,14 +526,14 @@ FMI2_Export fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate s, fm
     for (k = 0; k < 4; k++) counts[k] = (uint32_t)guard_nvars[k];
     put(&w, "STB1", 4);
     put(&w, counts, sizeof counts);
-    put(&w, &q->time, 8);
-    put(&w, q->r, guard_nvars[T_REAL] * 8);
-    put(&w, q->i, guard_nvars[T_INTEGER] * 4);
-    put(&w, q->b, guard_nvars[T_BOOLEAN] * 4);
+    put(&w, &q->v.time, 8);
+    put(&w, q->v.r, guard_nvars[T_REAL] * 8);
+    put(&w, q->v.i, guard_nvars[T_INTEGER] * 4);
+    put(&w, q->v.b, guard_nvars[T_BOOLEAN] * 4);
     for (k = 0; k < guard_nvars[T_STRING]; k++) {
-        uint32_t len = (uint32_t)strlen(q->s[k]);
+        uint32_t len = (uint32_t)strlen(q->v.s[k]);
         put(&w, &len, 4);
-        put(&w, q->s[k], len);
+        put(&w, q->v.s[k], len);
     }
     return with_fault(p, take_fault(K_SERIALIZE), fmi2OK);
 }
@@ -565,23 +560,23 @@ FMI2_Export fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte b
     q = new_state(p);
     if (q == NULL) return fmi2Error;
     r += 20;
-    memcpy(&q->time, r, 8), r += 8;
-    memcpy(q->r, r, guard_nvars[T_REAL] * 8), r += guard_nvars[T_REAL] * 8;
-    memcpy(q->i, r, guard_nvars[T_INTEGER] * 4), r += guard_nvars[T_INTEGER] * 4;
-    memcpy(q->b, r, guard_nvars[T_BOOLEAN] * 4), r += guard_nvars[T_BOOLEAN] * 4;
+    memcpy(&q->v.time, r, 8), r += 8;
+    memcpy(q->v.r, r, guard_nvars[T_REAL] * 8), r += guard_nvars[T_REAL] * 8;
+    memcpy(q->v.i, r, guard_nvars[T_INTEGER] * 4), r += guard_nvars[T_INTEGER] * 4;
+    memcpy(q->v.b, r, guard_nvars[T_BOOLEAN] * 4), r += guard_nvars[T_BOOLEAN] * 4;
     for (k = 0; k < guard_nvars[T_STRING]; k++) {
         uint32_t len;
         if ((size_t)(end - r) < 4) break;
         memcpy(&len, r, 4), r += 4;
         if ((size_t)(end - r) < len) break;
-        q->s[k] = (char *)alloc_(&p->cb, (size_t)len + 1, 1);
-        if (q->s[k] == NULL) break;
-        memcpy(q->s[k], r, len), r += len;
-        q->s[k][len] = '\0';
+        q->v.s[k] = (char *)alloc_(&p->cb, (size_t)len + 1, 1);
+        if (q->v.s[k] == NULL) break;
+        memcpy(q->v.s[k], r, len), r += len;
+        q->v.s[k][len] = '\0';
     }
     if (k < guard_nvars[T_STRING] || r != end) {
         unlink_state(q);
-        for (; k < guard_nvars[T_STRING]; k++) q->s[k] = NULL;
+        for (; k < guard_nvars[T_STRING]; k++) q->v.s[k] = NULL;
         free_state_(q);
         goto bad;
     }
@@ -599,12 +594,12 @@ FMI2_Export fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2B
     (void)noSetPrior;
     if (!isfinite(t) || !isfinite(h) || !(h > 0.0)) broken("fmi2DoStep", "forwarded a bad time or step size");
     for (k = 0; k < guard_nvars[T_REAL]; k++)
-        if (guard_vars_real[k].causality == C_INPUT) sum += p->r[k];
+        if (guard_vars_real[k].causality == C_INPUT) sum += p->v.r[k];
     for (k = 0; k < guard_nvars[T_REAL]; k++)
-        if (guard_vars_real[k].causality == C_OUTPUT) p->r[k] = t + h + sum;
+        if (guard_vars_real[k].causality == C_OUTPUT) p->v.r[k] = t + h + sum;
     for (k = 0; k < guard_nvars[T_INTEGER]; k++)
-        if (guard_vars_integer[k].causality == C_OUTPUT) p->i[k] = (fmi2Integer)((unsigned)p->i[k] + 1u);
-    p->time = t + h;
+        if (guard_vars_integer[k].causality == C_OUTPUT) p->v.i[k] = (fmi2Integer)((unsigned)p->v.i[k] + 1u);
+    p->v.time = t + h;
     return with_fault(p, take_fault(K_DO_STEP), fmi2OK);
 }
 
@@ -666,5 +661,5 @@ STUB_NOT_FORWARDED(StringStatus, fmi2String)
         *value = VALUE;                                                                                 \
         return with_fault(p, take_fault(K_STATUS), fmi2OK);                                             \
     }
-STUB_STATUS(RealStatus, fmi2Real, fmi2LastSuccessfulTime, p->time)
+STUB_STATUS(RealStatus, fmi2Real, fmi2LastSuccessfulTime, p->v.time)
 STUB_STATUS(BooleanStatus, fmi2Boolean, fmi2Terminated, fmi2False)
