@@ -211,12 +211,7 @@ static void host_free(void *obj) {
 }
 
 static fmi2CallbackFunctions make_callbacks(Slot *s, int mode) {
-    fmi2CallbackFunctions cb;
-    memset(&cb, 0, sizeof cb);
-    cb.logger = host_logger;
-    cb.allocateMemory = host_alloc;
-    cb.freeMemory = host_free;
-    cb.componentEnvironment = s;
+    fmi2CallbackFunctions cb = {host_logger, host_alloc, host_free, NULL, s};
     if (mode == 1) cb.logger = NULL;             /* no logger: the FMU must stay silent, not crash */
     if (mode == 2) cb.allocateMemory = NULL, cb.freeMemory = NULL; /* FMI 2.0 requires them; survive */
     return cb;

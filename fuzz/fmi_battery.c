@@ -11,7 +11,8 @@
 #include <math.h>
 #include <string.h>
 
-int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
+/* one value of a main type, the hostile value sel of each list (v: NULL for a variable of none) */
+static int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
     static const uint8_t zero[8] = {0};
     double x = host_real_value(sel, v, zero);
     int32_t iv = host_int_value(sel, v, zero);
@@ -123,12 +124,10 @@ static void battery_steps(void) {
     }
     end_sequence();
     for (i = 0; i < (size_t)R.setup_cases; i++) { /* bad fmi2SetupExperiment / fmi3EnterInitializationMode */
-        if (!bring_up(0, ST_INST)) continue;
-        if (i == 0) h_setup(0, 0, 0.0, NAN, 0, 0.0);
-        if (i == 1) h_setup(0, 1, INFINITY, 0.0, 0, 0.0);
-        if (i == 2) h_setup(0, 0, 0.0, 1.0, 1, 0.5);
-        if (i == 3) h_setup(0, 0, 0.0, 0.0, 1, NAN);
-        if (i == 4) h_setup(0, 0, 0.0, -INFINITY, 1, 1.0);
+        /* tolerance defined, tolerance, start, stop defined, stop */
+        static const double bad[5][5] = {{0, 0.0, NAN, 0, 0.0}, {1, INFINITY, 0.0, 0, 0.0}, {0, 0.0, 1.0, 1, 0.5},
+                                         {0, 0.0, 0.0, 1, NAN}, {0, 0.0, -INFINITY, 1, 1.0}};
+        if (bring_up(0, ST_INST)) h_setup(0, (int)bad[i][0], bad[i][1], bad[i][2], (int)bad[i][3], bad[i][4]);
         end_sequence();
     }
 }

@@ -339,18 +339,16 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
     out->taken = blob_taken;
     switch (m) {
     case 1: n = blob_n ? arg % blob_n : 0; out->corrupt = 1; break;
-    case 2:
-        if (n) {
-            buf[arg % n] ^= (uint8_t)(x | 1u);
-            out->corrupt = 1;
-        }
-        break;
     case 4:
         if (e->magic && n > hd + tr) {
             buf[hd + arg % (n - hd - tr)] ^= (uint8_t)(x | 1u);
             seal(buf, n, e->id);
             out->forged = 1;
-        } else if (n) {
+            break;
+        }
+        /* fall through: without an envelope, a byte flipped as by mutation 2 */
+    case 2:
+        if (n) {
             buf[arg % n] ^= (uint8_t)(x | 1u);
             out->corrupt = 1;
         }

@@ -318,7 +318,6 @@ void h_bad(int which, int fn);
 void h_version(void);
 int h_instantiate_default(int k, int logging); /* a co-simulation instance, valid arguments */
 int h_init(int k, int tol_def, double tol, double start, int stop_def, double stop); /* to initializationMode */
-int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel); /* hostile value sel (v: NULL) */
 int engine_op(Reader *r, unsigned op, int k); /* the engine's own ops (0: not one) */
 void battery_call(int f, int si, const uint32_t vr[2]); /* call f in battery_state(si) (vr: of type f % 4) */
 void battery_blobs(void);     /* every mutation of the serialized state in blob 0 of state 0 */

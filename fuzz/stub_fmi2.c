@@ -609,11 +609,6 @@ FMI2_Export fmi2Status fmi2CancelStep(fmi2Component c) {
     return fmi2Error;
 }
 
-static fmi2Status unsupported(StubInst *p, const char *what) {
-    log_msg(p, fmi2Error, 0, what);
-    return fmi2Error;
-}
-
 FMI2_Export fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2ValueReference u[], size_t nu,
                                                     const fmi2ValueReference k[], size_t nk,
                                                     const fmi2Real dk[], fmi2Real du[]) {
@@ -627,9 +622,10 @@ FMI2_Export fmi2Status fmi2GetDirectionalDerivative(fmi2Component c, const fmi2V
 
 FMI2_Export fmi2Status fmi2SetRealInputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                                                    const fmi2Integer order[], const fmi2Real value[]) {
-    StubInst *p = inst_of(c, "fmi2SetRealInputDerivatives");
     (void)vr, (void)nvr, (void)order, (void)value;
-    return unsupported(p, "stub: fmi2SetRealInputDerivatives is not supported");
+    log_msg(inst_of(c, "fmi2SetRealInputDerivatives"), fmi2Error, 0,
+            "stub: fmi2SetRealInputDerivatives is not supported");
+    return fmi2Error;
 }
 
 FMI2_Export fmi2Status fmi2GetRealOutputDerivatives(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
