@@ -103,7 +103,8 @@ void engine_shutdown(void) {
     }
 }
 
-HOST_API(FMUstate, DeSerializeFMUstate)
+#define VALUES(x, nv) x /* FMI 2.0's setters and getters take no nValues */
+HOST_API(FMUstate, DeSerializeFMUstate, fmi2, Real, Integer)
 
 /* ================================================================ the oracle */
 /* name, mask (FMI2_FUNCTIONS), may it return fmi2Discard (FMI 2.0 section 2.1.3) */
@@ -257,26 +258,6 @@ int api_simple(void *c, int f) { /* h_simple calls no other */
 void api_after(int k, int f) {
     if (f == F_ENTER) g_slot[k].state = ST_INIT;
     if (f == F_EXIT) g_slot[k].state = ST_SC;
-}
-
-int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *x, size_t nv) {
-    (void)nv;
-    switch (type) {
-    case T_REAL: return A.SetReal(c, vrs, n, (const fmi2Real *)x);
-    case T_INTEGER: return A.SetInteger(c, vrs, n, (const fmi2Integer *)x);
-    case T_BOOLEAN: return A.SetBoolean(c, vrs, n, (const fmi2Boolean *)x);
-    default: return A.SetString(c, vrs, n, (const fmi2String *)x);
-    }
-}
-
-int api_get(void *c, int type, const uint32_t *vrs, size_t n, void *x, size_t nv) {
-    (void)nv;
-    switch (type) {
-    case T_REAL: return A.GetReal(c, vrs, n, (fmi2Real *)x);
-    case T_INTEGER: return A.GetInteger(c, vrs, n, (fmi2Integer *)x);
-    case T_BOOLEAN: return A.GetBoolean(c, vrs, n, (fmi2Boolean *)x);
-    default: return A.GetString(c, vrs, n, (fmi2String *)x);
-    }
 }
 
 int h_do_step(int k, double t, double h, int no_prior, int null_mode) {

@@ -88,7 +88,8 @@ void engine_load(const char *target_dir) {
 
 void engine_shutdown(void) {}
 
-HOST_API(FMUState, DeserializeFMUState)
+#define VALUES(x, nv) x, nv
+HOST_API(FMUState, DeserializeFMUState, fmi3, Float64, Int32)
 
 /* ================================================================ host callbacks */
 static void host_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
@@ -268,24 +269,6 @@ static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, 
     if (idx == M.time_index && s->time_known && memcmp(&got->r, &s->time, sizeof s->time) != 0)
         host_die("%s: the independent variable %s reads %.17g but the time is %.17g", what, v->name, got->r,
                  s->time);
-}
-
-int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *x, size_t nv) {
-    switch (type) {
-    case T_REAL: return A.SetFloat64(c, vrs, n, (const fmi3Float64 *)x, nv);
-    case T_INTEGER: return A.SetInt32(c, vrs, n, (const fmi3Int32 *)x, nv);
-    case T_BOOLEAN: return A.SetBoolean(c, vrs, n, (const fmi3Boolean *)x, nv);
-    default: return A.SetString(c, vrs, n, (const fmi3String *)x, nv);
-    }
-}
-
-int api_get(void *c, int type, const uint32_t *vrs, size_t n, void *x, size_t nv) {
-    switch (type) {
-    case T_REAL: return A.GetFloat64(c, vrs, n, (fmi3Float64 *)x, nv);
-    case T_INTEGER: return A.GetInt32(c, vrs, n, (fmi3Int32 *)x, nv);
-    case T_BOOLEAN: return A.GetBoolean(c, vrs, n, (fmi3Boolean *)x, nv);
-    default: return A.GetString(c, vrs, n, (fmi3String *)x, nv);
-    }
 }
 
 static int bool_bit(unsigned byte) { return (byte & 1) != 0; }

@@ -337,9 +337,13 @@ int h_ser_size(int k, int j, int mode, size_t *out); /* 0 state j, 1 size NULL, 
 #define NULL_BUF 300000
 int h_serialize(int k, int j, int b, int delta);
 int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *raw, size_t nraw);
-/* The api_* functions of one instance and its FMU states, from the engine's API table A (S: "FMUstate" in
- * FMI 2.0, "FMUState" in FMI 3.0; DESER: the deserializer's name); the Booleans and bytes convert alike. */
-#define HOST_API(S, DESER)                                                                                      \
+/* The api_* functions of one instance, its FMU states and the values of the main types, from the engine's API
+ * table A (S: "FMUstate" in FMI 2.0, "FMUState" in FMI 3.0; DESER: the deserializer's name; P: the prefix of
+ * the C types; R_, I_: the names of the Real / Float64 and Integer / Int32 types); the Booleans and bytes
+ * convert alike.  The engine defines VALUES(x, nv): the values argument, and nValues where the version has it. */
+#define HOST_API(S, DESER, P, R_, I_)                                                                           \
+    HOST_ACCESS(set, Set, const, P, R_, I_)                                                                    \
+    HOST_ACCESS(get, Get, , P, R_, I_)                                                                         \
     void api_free_instance(void *c) { A.FreeInstance(c); }                                                     \
     int api_set_debug(void *c, int on, size_t n, const char *const *cats) {                                    \
         return A.SetDebugLogging(c, on != 0, n, cats);                                                         \
@@ -351,6 +355,16 @@ int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *
     int api_serialize(void *c, void *st, uint8_t *buf, size_t n) { return A.Serialize##S(c, st, (void *)buf, n); } \
     int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st) {                                    \
         return A.DESER(c, (const void *)buf, n, st);                                                           \
+    }
+#define HOST_ACCESS(sg, SG, CONST, P, R_, I_)                                                                  \
+    int api_##sg(void *c, int type, const uint32_t *vrs, size_t n, CONST void *x, size_t nv) {                 \
+        (void)nv;                                                                                              \
+        switch (type) {                                                                                        \
+        case T_REAL: return A.SG##R_(c, vrs, n, VALUES((CONST P##R_ *)x, nv));                                 \
+        case T_INTEGER: return A.SG##I_(c, vrs, n, VALUES((CONST P##I_ *)x, nv));                              \
+        case T_BOOLEAN: return A.SG##Boolean(c, vrs, n, VALUES((CONST P##Boolean *)x, nv));                    \
+        default: return A.SG##String(c, vrs, n, VALUES((CONST P##String *)x, nv));                             \
+        }                                                                                                      \
     }
 /* set / get n values of a main type (values: an array of the version's C type; nv: nValues, FMI 3.0) */
 int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *values, size_t nv);
