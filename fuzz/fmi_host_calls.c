@@ -403,6 +403,27 @@ static void *foreign_pointer(int which) {
     return zeros;
 }
 
+/* After a call that returned a state into h: over the state h held (held), or a fresh one for the free h.  A
+ * failed call must not return a fresh state (it leaks); what an overwritten state holds after a failure, and
+ * which instance owns it, is not defined, so the host forgets it (the FMU frees it with its instance).  A
+ * successful one must return a state, which instance k now owns.  1: it did, the caller says what h holds. */
+static int took_state(int ok, int k, HState *h, int held, void *fresh, const char *what) {
+    if (!ok) {
+        if (!held && fresh != NULL && g_slot[k].state != ST_FATAL)
+            host_die("%s failed but returned a state (it leaks)", what);
+        if (held) forget_state(h);
+        return 0;
+    }
+    if ((held ? h->s : fresh) == NULL) host_die("%s returned %s but no state", what, status_name(0));
+    if (!held) {
+        h->used = 1;
+        h->s = fresh;
+    }
+    h->owner = k; /* an overwritten state now belongs to the instance that overwrote it */
+    host_known_free(h->snap, M.nvars);
+    return 1;
+}
+
 int h_get_state(int k, int j, int mode) {
     Slot *s = &g_slot[k];
     HState *h = &g_state[j];
@@ -426,22 +447,7 @@ int h_get_state(int k, int j, int mode) {
              mode == 1 ? ", NULL" : "");
     begin(s);
     ok = check(s, F_GET_STATE, api_get_state(s->c, mode == 1 ? NULL : dst), expect_error, what);
-    if (mode == 1) return ok;
-    if (!ok) {
-        if (!h->used && fresh != NULL && s->state != ST_FATAL)
-            host_die("%s failed but returned a state (it leaks)", what);
-        /* what a state holds, and which instance owns it, after a failed overwrite is not defined:
-         * the host forgets it (the FMU frees it with its instance) */
-        if (h->used) forget_state(h);
-        return 0;
-    }
-    if (*dst == NULL) host_die("%s returned %s but no state", what, status_name(0));
-    if (!h->used) {
-        h->used = 1;
-        h->s = fresh;
-    }
-    h->owner = k; /* an overwritten state now belongs to the instance that overwrote it */
-    host_known_free(h->snap, M.nvars);
+    if (mode == 1 || !took_state(ok, k, h, h->used, fresh, what)) return ok;
     h->snap = host_known_copy(s->known, M.nvars);
     h->taken = s->state;
     h->tainted = 0;
@@ -592,7 +598,7 @@ int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *
     Slot *s = &g_slot[k];
     Blob *bl = &g_blob[b];
     const char *name = fn_name(F_DESER);
-    int into = -1, j, ok;
+    int into = -1, held, j, ok;
     void *fresh = NULL, **dst = &fresh;
     Mutant mu;
     char what[128];
@@ -620,28 +626,17 @@ int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *
         free(mu.d);
         return 0;
     }
+    held = into >= 0;
+    if (!held) into = free_state_slot(); /* the call changes no slot: the same one is free after it */
     snprintf(what, sizeof what, "%s(slot %d, %lu bytes, mutation %d%s)", name, k, (unsigned long)mu.n, m,
-             into >= 0 ? ", into a held state" : "");
+             held ? ", into a held state" : "");
     begin(s);
     ok = check(s, F_DESER, api_deserialize(s->c, mu.null_ptr ? NULL : mu.d, mu.n, dst),
                !M.can_serialize || mu.null_ptr || (mu.corrupt && R.env.magic) ||
                    (mu.bad_word && R.env.magic && (R.bad_word_any || m == 5)),
                what);
     free(mu.d);
-    if (!ok) {
-        if (into < 0 && fresh != NULL && s->state != ST_FATAL)
-            host_die("%s failed but returned a state (it leaks)", what);
-        if (into >= 0) forget_state(&g_state[into]); /* as for a failed overwrite in h_get_state */
-        return 0;
-    }
-    if (*dst == NULL) host_die("%s returned %s but no state", what, status_name(0));
-    if (into < 0) {
-        into = free_state_slot();
-        g_state[into].used = 1;
-        g_state[into].s = fresh;
-    }
-    g_state[into].owner = k;
-    host_known_free(g_state[into].snap, M.nvars);
+    if (!took_state(ok, k, &g_state[into], held, fresh, what)) return 0;
     if (mu.corrupt || mu.forged) {
         g_state[into].snap = host_known_new(M.nvars);
         g_state[into].taken = mu.taken ? mu.taken : ST_ERR;
