@@ -136,6 +136,12 @@ static void forget_state(HState *h) {
     memset(h, 0, sizeof *h);
 }
 
+static void forget_blob(Blob *b) {
+    free(b->d);
+    host_known_free(b->snap, M.nvars);
+    memset(b, 0, sizeof *b);
+}
+
 void h_free_instance(int k) {
     Slot *s = &g_slot[k];
     int j;
@@ -581,8 +587,7 @@ int h_serialize(int k, int j, int b, int delta) {
     }
     if (R.sealed_written && R.env.magic && !host_sealed(&R.env, buf, n))
         host_die("%s wrote a blob whose envelope is not valid", what);
-    free(bl->d);
-    host_known_free(bl->snap, M.nvars);
+    forget_blob(bl);
     bl->used = 1;
     bl->d = buf;
     bl->n = n;
@@ -660,11 +665,7 @@ void host_drop_states(int free_odd_only) {
             h_free_state(g_state[j].owner, j, 0); /* the others: left to the FMU's free instance */
     for (k = 0; k < NSLOTS; k++) h_free_instance(k);
     for (j = 0; j < NSTATES; j++) forget_state(&g_state[j]);
-    for (j = 0; j < NBLOBS; j++) {
-        free(g_blob[j].d);
-        host_known_free(g_blob[j].snap, M.nvars);
-        memset(&g_blob[j], 0, sizeof g_blob[j]);
-    }
+    for (j = 0; j < NBLOBS; j++) forget_blob(&g_blob[j]);
 }
 
 /* ================================================================ the fuzz decoder */
