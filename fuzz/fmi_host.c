@@ -400,21 +400,17 @@ void host_mutate(const Envelope *e, int m, const uint8_t *blob, size_t blob_n, i
 double host_real_value(unsigned sel, const EVar *v, const uint8_t raw[8]) {
     static const double fixed[] = {0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 1e-300, 5e-324, DBL_MIN, DBL_MAX, -DBL_MAX,
                                    1e300, -1e300, 1e6, 2e6, -2e6, -2e9, 12345.0, 1e-9, 1e-3, 42.0, 1e15,
-                                   9007199254740993.0, 0.1};
+                                   9007199254740993.0, 0.1, NAN, -NAN, INFINITY, -INFINITY};
     const size_t nf = sizeof fixed / sizeof fixed[0];
     double x;
-    sel %= (unsigned)(nf + 10);
+    sel %= (unsigned)(nf + 6); /* 34: host_read_real reads the raw bytes for the last */
     if (sel < nf) return fixed[sel];
     switch (sel - nf) {
-    case 0: return NAN;
-    case 1: return -NAN;
-    case 2: return INFINITY;
-    case 3: return -INFINITY;
-    case 4: return v && v->has_start ? v->start : 0.0;
-    case 5: return v && v->has_min ? v->min : -1.0;
-    case 6: return v && v->has_max ? v->max : 1.0;
-    case 7: return v && v->has_min ? nextafter(v->min, -INFINITY) : -0.5;
-    case 8: return v && v->has_max ? nextafter(v->max, INFINITY) : 0.75;
+    case 0: return v && v->has_start ? v->start : 0.0;
+    case 1: return v && v->has_min ? v->min : -1.0;
+    case 2: return v && v->has_max ? v->max : 1.0;
+    case 3: return v && v->has_min ? nextafter(v->min, -INFINITY) : -0.5;
+    case 4: return v && v->has_max ? nextafter(v->max, INFINITY) : 0.75;
     default: memcpy(&x, raw, 8); return x;
     }
 }
@@ -459,19 +455,16 @@ void host_raw(Reader *r, uint8_t *out, size_t n) {
 }
 
 double host_pick_time(Reader *r, double t_next) {
+    static const double odd[5] = {0.0, -1.0, 1e300, NAN, INFINITY};
     unsigned b = host_u8(r) % 12;
     uint8_t x[8] = {0};
     double t;
-    switch (b) {
-    case 0: case 1: case 2: case 3: case 4: return isnan(t_next) ? 0.0 : t_next;
-    case 5: return 0.0;
-    case 6: return -1.0;
-    case 7: return 1e300;
-    case 8: return NAN;
-    case 9: return INFINITY;
-    case 10: return isnan(t_next) ? 0.0 : t_next + 0.5;
-    default: host_raw(r, x, 8); memcpy(&t, x, 8); return t;
-    }
+    if (b < 5) return isnan(t_next) ? 0.0 : t_next;
+    if (b < 10) return odd[b - 5];
+    if (b == 10) return isnan(t_next) ? 0.0 : t_next + 0.5;
+    host_raw(r, x, 8);
+    memcpy(&t, x, 8);
+    return t;
 }
 
 double host_pick_step(Reader *r) {
