@@ -304,8 +304,7 @@ FMI2_Export fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2St
     if (p == NULL) return NULL;
     p->cb = *f;
     if (!alloc_values(&p->cb, &p->v)) {
-        free_values(p->cb.freeMemory, &p->v);
-        p->cb.freeMemory(p);
+        free_inst_(p);
         return NULL;
     }
     p->magic = INST_MAGIC;
@@ -402,8 +401,7 @@ static StubState *new_state(StubInst *p) {
     if (q == NULL) return NULL;
     q->free_memory = p->cb.freeMemory;
     if (!alloc_values(&p->cb, &q->v)) {
-        free_values(q->free_memory, &q->v);
-        q->free_memory(q);
+        free_state_(q);
         return NULL;
     }
     for (k = 0; k < guard_nvars[T_STRING]; k++) q->free_memory(q->v.s[k]), q->v.s[k] = NULL;
