@@ -19,13 +19,11 @@
 #include "fmi2_engine.h"
 
 #include <dlfcn.h>
-#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
 
 const char engine_tag[] = "fmi2";
 
@@ -162,7 +160,6 @@ static void state_rules(void) {
     }
 }
 
-/* ================================================================ the calls */
 /* ================================================================ host callbacks */
 static void host_logger(fmi2ComponentEnvironment env, fmi2String instanceName, fmi2Status status,
                         fmi2String category, fmi2String message, ...) {

@@ -2,12 +2,9 @@
  * fmi3_battery.c - the FMI 3.0 cases of the battery of fuzz/fmi_battery.c: the calls that differ between the
  * versions, in every state, on FMU states and serialized states, and on several instances.
  */
-#define _GNU_SOURCE
 #include "fmi3_engine.h"
 
 #include <math.h>
-#include <stdbool.h>
-#include <string.h>
 
 int h_instantiate_default(int k, int logging) { return h_instantiate(k, 0, 0, 0, 0, 0, 0, 0, 0, 0, logging); }
 

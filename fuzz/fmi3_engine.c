@@ -26,13 +26,11 @@
 #include "fmi3_engine.h"
 
 #include <dlfcn.h>
-#include <float.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
 
 const char engine_tag[] = "fmi3";
 
@@ -323,7 +321,6 @@ int h_other(int k, int type, int set, size_t n, const fmi3ValueReference *vrs, i
     if (type == VT_CLOCK) return check(s, F_CLOCKS, r, expect_error, what);
     return check(s, set ? F_SET_OTHER : F_GET_OTHER, r, expect_error, what);
 }
-
 
 /* An instance that accepted a state the oracle cannot predict (corrupted, or forged and resealed): it
  * must still be consistent, every Float64 finite, then it is let go. */

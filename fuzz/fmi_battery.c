@@ -4,12 +4,10 @@
  * odd step sizes and times, FMU states and every mutation of a serialized state.  Where the versions call
  * different functions the engine does (battery_call, battery_blobs, battery_instances).
  */
-#define _GNU_SOURCE
 #include "fmi_host.h"
 
 #include <float.h>
 #include <math.h>
-#include <string.h>
 
 /* one value of a main type, the hostile value sel of each list (v: NULL for a variable of none) */
 static int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
