@@ -228,7 +228,7 @@ void engine_battery(void) {
 /* ================================================================ leak per instantiate/free cycle */
 /* The soak's cycle: instantiate, initialize, 10 steps, get the Reals / Float64s, (FMI 3.0: an FMU state
  * got and left to the FMU's free instance), terminate, free. */
-static void one_cycle(void) {
+void battery_cycle(void) {
     int i;
     uint32_t vr[MAXN];
     size_t n = 0;
@@ -239,8 +239,4 @@ static void one_cycle(void) {
     if (R.cycle_state && M.can_get_set) h_get_state(0, 0, 0);
     h_simple(0, F_TERMINATE);
     end_sequence();
-}
-
-double engine_cycles(int warmup, int cycles, double *rss_per_cycle) {
-    return host_cycles(one_cycle, warmup, cycles, rss_per_cycle);
 }

@@ -513,14 +513,14 @@ static long rss_kb(void) { /* resident set size */
     return resident * (sysconf(_SC_PAGESIZE) / 1024);
 }
 
-double host_cycles(void (*cycle)(void), int warmup, int cycles, double *rss_per_cycle) {
+double engine_cycles(int warmup, int cycles, double *rss_per_cycle) {
     int i;
     size_t h0, h1;
     long r0, r1;
-    for (i = 0; i < warmup; i++) cycle();
+    for (i = 0; i < warmup; i++) battery_cycle();
     h0 = heap_in_use();
     r0 = rss_kb();
-    for (i = 0; i < cycles; i++) cycle();
+    for (i = 0; i < cycles; i++) battery_cycle();
     h1 = heap_in_use();
     r1 = rss_kb();
     if (rss_per_cycle) *rss_per_cycle = (double)(r1 - r0) * 1024.0 / cycles;

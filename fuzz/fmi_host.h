@@ -41,7 +41,8 @@ void engine_shutdown(void);
 /* The deterministic battery of the harness (prints nothing; the harness prints the summary line). */
 void engine_battery(void);
 
-/* Instantiate/free cycles: returns live heap bytes grown per cycle after warm-up cycles. */
+/* Instantiate/free cycles (battery_cycle): returns live heap bytes grown per cycle after warm-up cycles (and
+ * the RSS bytes in *rss_per_cycle unless NULL). */
 double engine_cycles(int warmup, int cycles, double *rss_per_cycle);
 
 /* Number of FMI calls made so far and of calls per status (0..4) (for the summary). */
@@ -403,6 +404,7 @@ void battery_side_by_side(int t_zero); /* instances side by side (t_zero: the la
 void battery_main_call(int g, const uint32_t *vr); /* the calls both versions have, g 0-13 */
 void battery_bad(void);                /* NULL and foreign instances, fmi*GetVersion */
 void battery_serialize_cases(void);    /* serialize and its size with odd buffers and states (battery_blobs) */
+void battery_cycle(void);              /* one instantiate/free cycle of engine_cycles */
 
 /* ---------------------------------------------------------------- the decoder */
 /* the ops both versions decode alike; an engine lists its ops by these numbers (its own from OP_OWN) */
@@ -412,10 +414,5 @@ enum { OP_INSTANTIATE, OP_FREE, OP_DEBUG, OP_SETUP, OP_EXIT, OP_TERMINATE, OP_RE
 extern const int engine_ops[];  /* op byte % engine_nops -> op */
 extern const int engine_nops;
 uint32_t pick_vr(Reader *r, int type);
-
-/* ---------------------------------------------------------------- leak per instantiate/free cycle */
-/* warmup calls of cycle, then cycles more: the live heap bytes grown per cycle (and the RSS bytes in
- * *rss_per_cycle unless NULL). */
-double host_cycles(void (*cycle)(void), int warmup, int cycles, double *rss_per_cycle);
 
 #endif
