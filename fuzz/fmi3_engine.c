@@ -144,7 +144,6 @@ const char *status_name(int st) {
 /* hgs3 (fmus/native/src/fmi3_api.c): magic, FMI state word, time (8 bytes), the slave's bytes, FNV-1a of
  * the instantiation token, CRC-32 of everything before */
 #define ENV_HEADER 16
-#define ENV_TRAILER HOST_ENVELOPE_TRAILER
 
 /* the FMI state word of fmi3_api.c -> oracle state (0: none the FMU can be in) */
 static int env_state(unsigned w) {
@@ -154,12 +153,30 @@ static int env_state(unsigned w) {
 
 Rules R;
 
+/* An instance that accepted a state the oracle cannot predict (corrupted, or forged and resealed): it
+ * must still be consistent, every Float64 finite, then it is let go. */
+static void check_unpredictable(int k) {
+    int i;
+    for (i = 0; i < M.n_by_type[T_REAL] && g_slot[k].live && (g_slot[k].state & FN[F_GET].mask); i++) {
+        const EVar *v = &M.vars[M.by_type[T_REAL][i]];
+        h_get(k, T_REAL, 1, &v->vr, 0, 0, 0);
+    }
+    h_free_instance(k);
+}
+
+/* every Float64 an FMU of this project gives is finite, and the independent variable reads the time */
+static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, const char *what) {
+    if (v->type == T_REAL && !isfinite(got->r))
+        host_die("%s: %s reads %g; every value an FMU of this project gives is finite", what, v->name, got->r);
+    if (idx == M.time_index && s->time_known && memcmp(&got->r, &s->time, sizeof s->time) != 0)
+        host_die("%s: the independent variable %s reads %.17g but the time is %.17g", what, v->name, got->r,
+                 s->time);
+}
+
+static int bool_bit(unsigned byte) { return (byte & 1) != 0; }
+
 /* fmi3_api.c's states are sealed in the envelope above; a buffer too small for a state is refused; an
  * accepted forged state is one the oracle cannot predict (check_unpredictable). */
-static void check_unpredictable(int k);
-static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, const char *what);
-static int bool_bit(unsigned byte);
-
 static void state_rules(void) {
     R = (Rules){.step = ST_STEP, .env_words = "the envelope's header and trailer", .small_refused = 1,
                 .env = {M.state_magic == HGS3_MAGIC ? HGS3_MAGIC : 0u, ENV_HEADER, M.id, "{another FMU's token}",
@@ -260,17 +277,6 @@ int h_update_discrete(int k, int null_arg) {
                  what);
 }
 
-/* every Float64 an FMU of this project gives is finite, and the independent variable reads the time */
-static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, const char *what) {
-    if (v->type == T_REAL && !isfinite(got->r))
-        host_die("%s: %s reads %g; every value an FMU of this project gives is finite", what, v->name, got->r);
-    if (idx == M.time_index && s->time_known && memcmp(&got->r, &s->time, sizeof s->time) != 0)
-        host_die("%s: the independent variable %s reads %.17g but the time is %.17g", what, v->name, got->r,
-                 s->time);
-}
-
-static int bool_bit(unsigned byte) { return (byte & 1) != 0; }
-
 /* The other FMI 3.0 types (Float32 ... UInt64, Binary, Clock): every value reference must be one of a
  * variable of that type, else fmi3Error.  set: 1 setter, 0 getter. */
 int h_other(int k, int type, int set, size_t n, const fmi3ValueReference *vrs, int null_arr) {
@@ -320,17 +326,6 @@ int h_other(int k, int type, int set, size_t n, const fmi3ValueReference *vrs, i
 #undef OTHER
     if (type == VT_CLOCK) return check(s, F_CLOCKS, r, expect_error, what);
     return check(s, set ? F_SET_OTHER : F_GET_OTHER, r, expect_error, what);
-}
-
-/* An instance that accepted a state the oracle cannot predict (corrupted, or forged and resealed): it
- * must still be consistent, every Float64 finite, then it is let go. */
-static void check_unpredictable(int k) {
-    int i;
-    for (i = 0; i < M.n_by_type[T_REAL] && g_slot[k].live && (g_slot[k].state & FN[F_GET].mask); i++) {
-        const EVar *v = &M.vars[M.by_type[T_REAL][i]];
-        h_get(k, T_REAL, 1, &v->vr, 0, 0, 0);
-    }
-    h_free_instance(k);
 }
 
 int h_do_step(int k, double t, double h, int no_prior, int null_mode) {
