@@ -209,6 +209,7 @@ int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, 
     Slot *s = &g_slot[k];
     char name[4200];
     const char *token, *res, *nm = host_new_instance(k, name_mode, cb_mode, name, sizeof name);
+    fmi3LogMessageCallback log = cb_mode == 1 ? NULL : host_logger;
     int expect_null;
     fmi3ValueReference req[2] = {0, 1};
     fmi3Instance c;
@@ -220,16 +221,13 @@ int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, 
      * must raise an error" */
     expect_null = token_mode != 0 || name_mode == 1 || name_mode == 2 || kind != 0 ||
                   (event_mode && !M.has_event_mode) || (M.utf8 && (name_mode == 4 || res_mode == 3));
-    {
-        fmi3LogMessageCallback log = cb_mode == 1 ? NULL : host_logger;
-        if (kind == 1)
-            c = A.InstantiateModelExchange(nm, token, res, visible, logging, s, log);
-        else if (kind == 2)
-            c = A.InstantiateScheduledExecution(nm, token, res, visible, logging, s, log, NULL, NULL, NULL);
-        else
-            c = A.InstantiateCoSimulation(nm, token, res, visible, logging, event_mode, early_return,
-                                          n_required ? req : NULL, (size_t)n_required, s, log, NULL);
-    }
+    if (kind == 1)
+        c = A.InstantiateModelExchange(nm, token, res, visible, logging, s, log);
+    else if (kind == 2)
+        c = A.InstantiateScheduledExecution(nm, token, res, visible, logging, s, log, NULL, NULL, NULL);
+    else
+        c = A.InstantiateCoSimulation(nm, token, res, visible, logging, event_mode, early_return,
+                                      n_required ? req : NULL, (size_t)n_required, s, log, NULL);
     host_calls++;
     host_trace("fmi3Instantiate%s(slot %d, name %d, token %d, res %d, cb %d, event %d, early %d, required %d) -> %p",
           kind == 1 ? "ModelExchange" : kind == 2 ? "ScheduledExecution" : "CoSimulation", k, name_mode, token_mode,

@@ -311,11 +311,7 @@ int api_free_state(void *c, void **st);
 int api_ser_size(void *c, void *st, size_t *size);
 int api_serialize(void *c, void *st, uint8_t *buf, size_t n);
 int api_deserialize(void *c, const uint8_t *buf, size_t n, void **st);
-int h_simple(int k, int f);
-int h_setup(int k, int tol_def, double tol, double start, int stop_def, double stop);
 int h_do_step(int k, double t, double h, int no_prior, int null_mode);
-int host_step_expect(const Slot *s, double t, double h); /* a step from t by h must be refused (bad, past stop) */
-void h_bad(int which, int fn);
 void h_version(void);
 int h_instantiate_default(int k, int logging); /* a co-simulation instance, valid arguments */
 int h_init(int k, int tol_def, double tol, double start, int stop_def, double stop); /* to initializationMode */
@@ -326,6 +322,10 @@ void battery_instances(void); /* several instances, instantiate variants, NULL a
 void end_sequence(void);                       /* frees everything, checks the accounting */
 
 /* ---------------------------------------------------------------- the calls the host makes itself */
+int h_simple(int k, int f);
+int h_setup(int k, int tol_def, double tol, double start, int stop_def, double stop);
+int host_step_expect(const Slot *s, double t, double h); /* a step from t by h must be refused (bad, past stop) */
+void h_bad(int which, int fn);
 void h_free_instance(int k);
 int h_debug(int k, int on, int ncat_mode);
 int h_get_state(int k, int j, int mode);  /* 0 into state j (overwrite if held), 1 NULL, 2 *FMUstate foreign */
