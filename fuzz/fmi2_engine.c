@@ -47,60 +47,6 @@ static char g_inner_path[2600];
 static fmi2CallbackFunctions g_cb[NSLOTS];
 static long g_alloc_live; /* blocks allocated through the host's allocateMemory and not freed */
 
-/* ================================================================ loading */
-static const char *const TYPE_NAMES[4] = {"Real", "Integer", "Boolean", "String"};
-
-static void resolve(void *handle, const char *name, void *fn) {
-    void *p = dlsym(handle, name);
-    if (p == NULL) host_fail_setup("%s does not export %s", M.so_path, name);
-    memcpy(fn, &p, sizeof p);
-}
-
-static void state_rules(void);
-
-void engine_load(const char *target_dir) {
-    host_read_table(target_dir, 2, TYPE_NAMES, 4, 6, 0);
-    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/linux64/%s.so", M.dir, M.identifier);
-    snprintf(M.resource, sizeof M.resource, "file://%s/resources", M.dir);
-    if (M.libpython[0]) {
-        /* pythonfmu's library resolves Py* from the process (it does not link libpython), so the
-         * interpreter must be loaded first and globally, as a Python host would have it. */
-        if (dlopen(M.libpython, RTLD_NOW | RTLD_GLOBAL) == NULL)
-            host_fail_setup("cannot load %s: %s", M.libpython, dlerror());
-    }
-    g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
-    if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
-#define RESOLVE(f, mask) resolve(g_fmu_handle, "fmi2" #f, &A.f);
-    FMI2_FUNCTIONS(RESOLVE) FMI2_HOST_FUNCTIONS(RESOLVE)
-#undef RESOLVE
-    snprintf(g_inner_path, sizeof g_inner_path, "%s/binaries/linux64/%s_pythonfmu.so", M.dir, M.identifier);
-    if (M.stub) {
-        /* the same handle the guard gets when it loads its inner library by this path */
-        void *h = dlopen(g_inner_path, RTLD_NOW | RTLD_LOCAL);
-        if (h == NULL) host_fail_setup("cannot load the stub %s: %s", g_inner_path, dlerror());
-        memcpy((void *)&S.fault, (void *[]){dlsym(h, "stub_fault")}, sizeof(void *));
-        memcpy((void *)&S.live, (void *[]){dlsym(h, "stub_live")}, sizeof(void *));
-        memcpy((void *)&S.reap, (void *[]){dlsym(h, "stub_reap")}, sizeof(void *));
-        if (!S.fault || !S.live || !S.reap) host_fail_setup("%s lacks the stub_* control functions", g_inner_path);
-    }
-    state_rules();
-}
-
-/* pythonfmu 0.7 keeps the interpreter in a global shared_ptr whose destructor runs among the exit
- * handlers, after which its ELF destructor (finalizePythonInterpreter) uses the destroyed pointer.
- * Calling finalizePythonInterpreter first, while everything is alive, is what cosim.master does too. */
-void engine_shutdown(void) {
-    const char *paths[2] = {M.so_path, g_inner_path};
-    int i;
-    for (i = 0; i < 2; i++) {
-        void *h = dlopen(paths[i], RTLD_NOW | RTLD_NOLOAD);
-        void (*fin)(void);
-        if (h == NULL) continue;
-        memcpy((void *)&fin, (void *[]){dlsym(h, "finalizePythonInterpreter")}, sizeof(void *));
-        if (fin) fin();
-    }
-}
-
 #define VALUES(x, nv) x /* FMI 2.0's setters and getters take no nValues */
 HOST_API(FMUstate, DeSerializeFMUstate, fmi2, Real, Integer)
 
@@ -157,6 +103,58 @@ static void state_rules(void) {
     for (t = 0; t < T_MAIN; t++) {
         R.set_fn[t] = F_SET_R + t, R.get_fn[t] = F_GET_R + t;
         R.set_name[t] = FN[F_SET_R + t].name, R.get_name[t] = FN[F_GET_R + t].name;
+    }
+}
+
+/* ================================================================ loading */
+static const char *const TYPE_NAMES[4] = {"Real", "Integer", "Boolean", "String"};
+
+static void resolve(void *handle, const char *name, void *fn) {
+    void *p = dlsym(handle, name);
+    if (p == NULL) host_fail_setup("%s does not export %s", M.so_path, name);
+    memcpy(fn, &p, sizeof p);
+}
+
+void engine_load(const char *target_dir) {
+    host_read_table(target_dir, 2, TYPE_NAMES, 4, 6, 0);
+    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/linux64/%s.so", M.dir, M.identifier);
+    snprintf(M.resource, sizeof M.resource, "file://%s/resources", M.dir);
+    if (M.libpython[0]) {
+        /* pythonfmu's library resolves Py* from the process (it does not link libpython), so the
+         * interpreter must be loaded first and globally, as a Python host would have it. */
+        if (dlopen(M.libpython, RTLD_NOW | RTLD_GLOBAL) == NULL)
+            host_fail_setup("cannot load %s: %s", M.libpython, dlerror());
+    }
+    g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
+    if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
+#define RESOLVE(f, mask) resolve(g_fmu_handle, "fmi2" #f, &A.f);
+    FMI2_FUNCTIONS(RESOLVE) FMI2_HOST_FUNCTIONS(RESOLVE)
+#undef RESOLVE
+    snprintf(g_inner_path, sizeof g_inner_path, "%s/binaries/linux64/%s_pythonfmu.so", M.dir, M.identifier);
+    if (M.stub) {
+        /* the same handle the guard gets when it loads its inner library by this path */
+        void *h = dlopen(g_inner_path, RTLD_NOW | RTLD_LOCAL);
+        if (h == NULL) host_fail_setup("cannot load the stub %s: %s", g_inner_path, dlerror());
+        memcpy((void *)&S.fault, (void *[]){dlsym(h, "stub_fault")}, sizeof(void *));
+        memcpy((void *)&S.live, (void *[]){dlsym(h, "stub_live")}, sizeof(void *));
+        memcpy((void *)&S.reap, (void *[]){dlsym(h, "stub_reap")}, sizeof(void *));
+        if (!S.fault || !S.live || !S.reap) host_fail_setup("%s lacks the stub_* control functions", g_inner_path);
+    }
+    state_rules();
+}
+
+/* pythonfmu 0.7 keeps the interpreter in a global shared_ptr whose destructor runs among the exit
+ * handlers, after which its ELF destructor (finalizePythonInterpreter) uses the destroyed pointer.
+ * Calling finalizePythonInterpreter first, while everything is alive, is what cosim.master does too. */
+void engine_shutdown(void) {
+    const char *paths[2] = {M.so_path, g_inner_path};
+    int i;
+    for (i = 0; i < 2; i++) {
+        void *h = dlopen(paths[i], RTLD_NOW | RTLD_NOLOAD);
+        void (*fin)(void);
+        if (h == NULL) continue;
+        memcpy((void *)&fin, (void *[]){dlsym(h, "finalizePythonInterpreter")}, sizeof(void *));
+        if (fin) fin();
     }
 }
 

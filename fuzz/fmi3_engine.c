@@ -59,33 +59,6 @@ static void *g_fmu_handle;
 static struct { FMI3_FUNCTIONS(MEMBER) } A;
 #undef MEMBER
 
-/* ================================================================ loading */
-/* the four types the engine sets and reads back (T_*), then the other FMI 3.0 types, called as "other" */
-static const char *const TYPE_NAMES[VT_N] = {"Float64", "Int32",  "Boolean", "String", "Float32",
-                                             "Int8",    "UInt8",  "Int16",   "UInt16", "UInt32",
-                                             "Int64",   "UInt64", "Binary",  "Clock"};
-
-static void state_rules(void);
-
-void engine_load(const char *target_dir) {
-    host_read_table(target_dir, 3, TYPE_NAMES, VT_N, 7, 1);
-    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/x86_64-linux/%s.so", M.dir, M.identifier);
-    snprintf(M.resource, sizeof M.resource, "%s/resources/", M.dir); /* FMI 3.0: a path, '/' last */
-    g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
-    if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
-#define RESOLVE(f)                                                                 \
-    {                                                                              \
-        void *p = dlsym(g_fmu_handle, "fmi3" #f);                                  \
-        if (p == NULL) host_fail_setup("%s does not export fmi3" #f, M.so_path);   \
-        memcpy((void *)&A.f, &p, sizeof p);                                        \
-    }
-    FMI3_FUNCTIONS(RESOLVE)
-#undef RESOLVE
-    state_rules();
-}
-
-void engine_shutdown(void) {}
-
 #define VALUES(x, nv) x, nv
 HOST_API(FMUState, DeserializeFMUState, fmi3, Float64, Int32)
 
@@ -199,6 +172,31 @@ static void state_rules(void) {
     FN[F_ADJ_DER].mask = 0;      /* providesAdjointDerivatives is not in target.tbl: taken as false */
     FN[F_DEPENDENCIES].mask = 0; /* providesPerElementDependencies: likewise */
 }
+
+/* ================================================================ loading */
+/* the four types the engine sets and reads back (T_*), then the other FMI 3.0 types, called as "other" */
+static const char *const TYPE_NAMES[VT_N] = {"Float64", "Int32",  "Boolean", "String", "Float32",
+                                             "Int8",    "UInt8",  "Int16",   "UInt16", "UInt32",
+                                             "Int64",   "UInt64", "Binary",  "Clock"};
+
+void engine_load(const char *target_dir) {
+    host_read_table(target_dir, 3, TYPE_NAMES, VT_N, 7, 1);
+    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/x86_64-linux/%s.so", M.dir, M.identifier);
+    snprintf(M.resource, sizeof M.resource, "%s/resources/", M.dir); /* FMI 3.0: a path, '/' last */
+    g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
+    if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
+#define RESOLVE(f)                                                                 \
+    {                                                                              \
+        void *p = dlsym(g_fmu_handle, "fmi3" #f);                                  \
+        if (p == NULL) host_fail_setup("%s does not export fmi3" #f, M.so_path);   \
+        memcpy((void *)&A.f, &p, sizeof p);                                        \
+    }
+    FMI3_FUNCTIONS(RESOLVE)
+#undef RESOLVE
+    state_rules();
+}
+
+void engine_shutdown(void) {}
 
 /* ================================================================ the calls */
 /* name_mode 0 normal, 1 NULL, 2 empty, 3 long, 4 not UTF-8; token_mode 0 right, 1 wrong, 2 NULL, 3 empty;
