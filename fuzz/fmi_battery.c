@@ -80,19 +80,18 @@ static void battery_calls_in_states(void) {
 
 /* Every variable set to every interesting value in every state where it may or may not be set. */
 static void battery_values(void) {
-    const int states[3] = {ST_INST, ST_INIT, R.step};
     int si, vi;
     unsigned sel;
-    for (si = 0; si < 3; si++)
+    for (si = 0; si < 3; si++) /* battery_state: instantiated, initializationMode, stepping */
         for (vi = 0; vi < M.nvars; vi++) {
             const EVar *v = &M.vars[vi];
             unsigned nsel = v->type == T_REAL ? 33 : v->type == T_INTEGER ? 10
                           : v->type == T_BOOLEAN ? (unsigned)R.bool_values : 8;
             if (v->type >= T_MAIN) continue;
-            if (!bring_up(0, states[si])) continue;
+            if (!bring_up(0, battery_state(si))) continue;
             for (sel = 0; sel < nsel; sel++) {
                 if (g_slot[0].state == ST_ERR && !h_simple(0, F_RESET)) break;
-                if (g_slot[0].state != states[si] && !bring_up(0, states[si])) break;
+                if (g_slot[0].state != battery_state(si) && !bring_up(0, battery_state(si))) break;
                 h_set_one(0, v->type, v->vr, v, sel);
                 if (g_slot[0].live && (g_slot[0].state & (ST_INIT | R.step))) h_get(0, v->type, 1, &v->vr, 0, 0, 0);
                 if (g_slot[0].live && g_slot[0].state == R.step) h_do_step(0, g_slot[0].t_next, 1e-3, 0, 0);
