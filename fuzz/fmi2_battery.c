@@ -2,11 +2,7 @@
  * fmi2_battery.c - the FMI 2.0 cases of the battery of fuzz/fmi_battery.c: the calls that differ between the
  * versions, in every state, on FMU states and serialized states, and on several instances.
  */
-#define _GNU_SOURCE
 #include "fmi2_engine.h"
-
-#include <math.h>
-#include <string.h>
 
 int h_instantiate_default(int k, int logging) {
     return h_instantiate(k, 0, fmi2CoSimulation, 0, 0, 0, 0, logging);
@@ -59,18 +55,7 @@ void battery_blobs(void) {
             }
         if (!g_slot[0].live) break;
     }
-    for (i = 0; g_slot[0].live && i < 2; i++) {
-        h_serialize(0, 0, 1, -1 - (int)i);
-        h_serialize(0, 0, 1, 7);
-        h_serialize(0, 0, 1, 1 << 20); /* pythonfmu copied this much out of a 100-byte state */
-        h_serialize(0, 0, 1, TINY + 8);
-        h_serialize(0, 0, 1, BAD_STATE);
-        h_serialize(0, 0, 1, BAD_STATE + 1);
-        h_ser_size(0, 0, 2, NULL);
-        h_ser_size(0, 0, 3, NULL);
-        h_get_state(0, 1, 2);
-        h_set_state(0, 0, 0);
-    }
+    battery_serialize_cases();
 }
 
 /* Several instances side by side, a state of one used with another, frees in every order. */

@@ -19,13 +19,11 @@
 #include "fmi2_engine.h"
 
 #include <dlfcn.h>
-#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
 
 const char engine_tag[] = "fmi2";
 
@@ -49,61 +47,8 @@ static char g_inner_path[2600];
 static fmi2CallbackFunctions g_cb[NSLOTS];
 static long g_alloc_live; /* blocks allocated through the host's allocateMemory and not freed */
 
-/* ================================================================ loading */
-static const char *const TYPE_NAMES[4] = {"Real", "Integer", "Boolean", "String"};
-
-static void resolve(void *handle, const char *name, void *fn) {
-    void *p = dlsym(handle, name);
-    if (p == NULL) host_fail_setup("%s does not export %s", M.so_path, name);
-    memcpy(fn, &p, sizeof p);
-}
-
-static void state_rules(void);
-
-void engine_load(const char *target_dir) {
-    host_read_table(target_dir, 2, TYPE_NAMES, 4, 6, 0);
-    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/linux64/%s.so", M.dir, M.identifier);
-    snprintf(M.resource, sizeof M.resource, "file://%s/resources", M.dir);
-    if (M.libpython[0]) {
-        /* pythonfmu's library resolves Py* from the process (it does not link libpython), so the
-         * interpreter must be loaded first and globally, as a Python host would have it. */
-        if (dlopen(M.libpython, RTLD_NOW | RTLD_GLOBAL) == NULL)
-            host_fail_setup("cannot load %s: %s", M.libpython, dlerror());
-    }
-    g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
-    if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
-#define RESOLVE(f, mask) resolve(g_fmu_handle, "fmi2" #f, &A.f);
-    FMI2_FUNCTIONS(RESOLVE) FMI2_HOST_FUNCTIONS(RESOLVE)
-#undef RESOLVE
-    snprintf(g_inner_path, sizeof g_inner_path, "%s/binaries/linux64/%s_pythonfmu.so", M.dir, M.identifier);
-    if (M.stub) {
-        /* the same handle the guard gets when it loads its inner library by this path */
-        void *h = dlopen(g_inner_path, RTLD_NOW | RTLD_LOCAL);
-        if (h == NULL) host_fail_setup("cannot load the stub %s: %s", g_inner_path, dlerror());
-        memcpy((void *)&S.fault, (void *[]){dlsym(h, "stub_fault")}, sizeof(void *));
-        memcpy((void *)&S.live, (void *[]){dlsym(h, "stub_live")}, sizeof(void *));
-        memcpy((void *)&S.reap, (void *[]){dlsym(h, "stub_reap")}, sizeof(void *));
-        if (!S.fault || !S.live || !S.reap) host_fail_setup("%s lacks the stub_* control functions", g_inner_path);
-    }
-    state_rules();
-}
-
-/* pythonfmu 0.7 keeps the interpreter in a global shared_ptr whose destructor runs among the exit
- * handlers, after which its ELF destructor (finalizePythonInterpreter) uses the destroyed pointer.
- * Calling finalizePythonInterpreter first, while everything is alive, is what cosim.master does too. */
-void engine_shutdown(void) {
-    const char *paths[2] = {M.so_path, g_inner_path};
-    int i;
-    for (i = 0; i < 2; i++) {
-        void *h = dlopen(paths[i], RTLD_NOW | RTLD_NOLOAD);
-        void (*fin)(void);
-        if (h == NULL) continue;
-        memcpy((void *)&fin, (void *[]){dlsym(h, "finalizePythonInterpreter")}, sizeof(void *));
-        if (fin) fin();
-    }
-}
-
-HOST_API(FMUstate, DeSerializeFMUstate)
+#define VALUES(x, nv) x /* FMI 2.0's setters and getters take no nValues */
+HOST_API(FMUstate, DeSerializeFMUstate, fmi2, Real, Integer)
 
 /* ================================================================ the oracle */
 /* name, mask (FMI2_FUNCTIONS), may it return fmi2Discard (FMI 2.0 section 2.1.3) */
@@ -161,7 +106,58 @@ static void state_rules(void) {
     }
 }
 
-/* ================================================================ the calls */
+/* ================================================================ loading */
+static const char *const TYPE_NAMES[4] = {"Real", "Integer", "Boolean", "String"};
+
+static void resolve(void *handle, const char *name, void *fn) {
+    void *p = dlsym(handle, name);
+    if (p == NULL) host_fail_setup("%s does not export %s", M.so_path, name);
+    memcpy(fn, &p, sizeof p);
+}
+
+void engine_load(const char *target_dir) {
+    host_read_table(target_dir, 2, TYPE_NAMES, 4, 6, 0);
+    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/linux64/%s.so", M.dir, M.identifier);
+    snprintf(M.resource, sizeof M.resource, "file://%s/resources", M.dir);
+    if (M.libpython[0]) {
+        /* pythonfmu's library resolves Py* from the process (it does not link libpython), so the
+         * interpreter must be loaded first and globally, as a Python host would have it. */
+        if (dlopen(M.libpython, RTLD_NOW | RTLD_GLOBAL) == NULL)
+            host_fail_setup("cannot load %s: %s", M.libpython, dlerror());
+    }
+    g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
+    if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
+#define RESOLVE(f, mask) resolve(g_fmu_handle, "fmi2" #f, &A.f);
+    FMI2_FUNCTIONS(RESOLVE) FMI2_HOST_FUNCTIONS(RESOLVE)
+#undef RESOLVE
+    snprintf(g_inner_path, sizeof g_inner_path, "%s/binaries/linux64/%s_pythonfmu.so", M.dir, M.identifier);
+    if (M.stub) {
+        /* the same handle the guard gets when it loads its inner library by this path */
+        void *h = dlopen(g_inner_path, RTLD_NOW | RTLD_LOCAL);
+        if (h == NULL) host_fail_setup("cannot load the stub %s: %s", g_inner_path, dlerror());
+        memcpy((void *)&S.fault, (void *[]){dlsym(h, "stub_fault")}, sizeof(void *));
+        memcpy((void *)&S.live, (void *[]){dlsym(h, "stub_live")}, sizeof(void *));
+        memcpy((void *)&S.reap, (void *[]){dlsym(h, "stub_reap")}, sizeof(void *));
+        if (!S.fault || !S.live || !S.reap) host_fail_setup("%s lacks the stub_* control functions", g_inner_path);
+    }
+    state_rules();
+}
+
+/* pythonfmu 0.7 keeps the interpreter in a global shared_ptr whose destructor runs among the exit
+ * handlers, after which its ELF destructor (finalizePythonInterpreter) uses the destroyed pointer.
+ * Calling finalizePythonInterpreter first, while everything is alive, is what cosim.master does too. */
+void engine_shutdown(void) {
+    const char *paths[2] = {M.so_path, g_inner_path};
+    int i;
+    for (i = 0; i < 2; i++) {
+        void *h = dlopen(paths[i], RTLD_NOW | RTLD_NOLOAD);
+        void (*fin)(void);
+        if (h == NULL) continue;
+        memcpy((void *)&fin, (void *[]){dlsym(h, "finalizePythonInterpreter")}, sizeof(void *));
+        if (fin) fin();
+    }
+}
+
 /* ================================================================ host callbacks */
 static void host_logger(fmi2ComponentEnvironment env, fmi2String instanceName, fmi2Status status,
                         fmi2String category, fmi2String message, ...) {
@@ -211,12 +207,7 @@ static void host_free(void *obj) {
 }
 
 static fmi2CallbackFunctions make_callbacks(Slot *s, int mode) {
-    fmi2CallbackFunctions cb;
-    memset(&cb, 0, sizeof cb);
-    cb.logger = host_logger;
-    cb.allocateMemory = host_alloc;
-    cb.freeMemory = host_free;
-    cb.componentEnvironment = s;
+    fmi2CallbackFunctions cb = {host_logger, host_alloc, host_free, NULL, s};
     if (mode == 1) cb.logger = NULL;             /* no logger: the FMU must stay silent, not crash */
     if (mode == 2) cb.allocateMemory = NULL, cb.freeMemory = NULL; /* FMI 2.0 requires them; survive */
     return cb;
@@ -262,26 +253,6 @@ int api_simple(void *c, int f) { /* h_simple calls no other */
 void api_after(int k, int f) {
     if (f == F_ENTER) g_slot[k].state = ST_INIT;
     if (f == F_EXIT) g_slot[k].state = ST_SC;
-}
-
-int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *x, size_t nv) {
-    (void)nv;
-    switch (type) {
-    case T_REAL: return A.SetReal(c, vrs, n, (const fmi2Real *)x);
-    case T_INTEGER: return A.SetInteger(c, vrs, n, (const fmi2Integer *)x);
-    case T_BOOLEAN: return A.SetBoolean(c, vrs, n, (const fmi2Boolean *)x);
-    default: return A.SetString(c, vrs, n, (const fmi2String *)x);
-    }
-}
-
-int api_get(void *c, int type, const uint32_t *vrs, size_t n, void *x, size_t nv) {
-    (void)nv;
-    switch (type) {
-    case T_REAL: return A.GetReal(c, vrs, n, (fmi2Real *)x);
-    case T_INTEGER: return A.GetInteger(c, vrs, n, (fmi2Integer *)x);
-    case T_BOOLEAN: return A.GetBoolean(c, vrs, n, (fmi2Boolean *)x);
-    default: return A.GetString(c, vrs, n, (fmi2String *)x);
-    }
 }
 
 int h_do_step(int k, double t, double h, int no_prior, int null_mode) {

@@ -26,13 +26,11 @@
 #include "fmi3_engine.h"
 
 #include <dlfcn.h>
-#include <float.h>
 #include <math.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
 
 const char engine_tag[] = "fmi3";
 
@@ -61,34 +59,8 @@ static void *g_fmu_handle;
 static struct { FMI3_FUNCTIONS(MEMBER) } A;
 #undef MEMBER
 
-/* ================================================================ loading */
-/* the four types the engine sets and reads back (T_*), then the other FMI 3.0 types, called as "other" */
-static const char *const TYPE_NAMES[VT_N] = {"Float64", "Int32",  "Boolean", "String", "Float32",
-                                             "Int8",    "UInt8",  "Int16",   "UInt16", "UInt32",
-                                             "Int64",   "UInt64", "Binary",  "Clock"};
-
-static void state_rules(void);
-
-void engine_load(const char *target_dir) {
-    host_read_table(target_dir, 3, TYPE_NAMES, VT_N, 7, 1);
-    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/x86_64-linux/%s.so", M.dir, M.identifier);
-    snprintf(M.resource, sizeof M.resource, "%s/resources/", M.dir); /* FMI 3.0: a path, '/' last */
-    g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
-    if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
-#define RESOLVE(f)                                                                 \
-    {                                                                              \
-        void *p = dlsym(g_fmu_handle, "fmi3" #f);                                  \
-        if (p == NULL) host_fail_setup("%s does not export fmi3" #f, M.so_path);   \
-        memcpy((void *)&A.f, &p, sizeof p);                                        \
-    }
-    FMI3_FUNCTIONS(RESOLVE)
-#undef RESOLVE
-    state_rules();
-}
-
-void engine_shutdown(void) {}
-
-HOST_API(FMUState, DeserializeFMUState)
+#define VALUES(x, nv) x, nv
+HOST_API(FMUState, DeserializeFMUState, fmi3, Float64, Int32)
 
 /* ================================================================ host callbacks */
 static void host_logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
@@ -145,7 +117,6 @@ const char *status_name(int st) {
 /* hgs3 (fmus/native/src/fmi3_api.c): magic, FMI state word, time (8 bytes), the slave's bytes, FNV-1a of
  * the instantiation token, CRC-32 of everything before */
 #define ENV_HEADER 16
-#define ENV_TRAILER HOST_ENVELOPE_TRAILER
 
 /* the FMI state word of fmi3_api.c -> oracle state (0: none the FMU can be in) */
 static int env_state(unsigned w) {
@@ -155,12 +126,30 @@ static int env_state(unsigned w) {
 
 Rules R;
 
+/* An instance that accepted a state the oracle cannot predict (corrupted, or forged and resealed): it
+ * must still be consistent, every Float64 finite, then it is let go. */
+static void check_unpredictable(int k) {
+    int i;
+    for (i = 0; i < M.n_by_type[T_REAL] && g_slot[k].live && (g_slot[k].state & FN[F_GET].mask); i++) {
+        const EVar *v = &M.vars[M.by_type[T_REAL][i]];
+        h_get(k, T_REAL, 1, &v->vr, 0, 0, 0);
+    }
+    h_free_instance(k);
+}
+
+/* every Float64 an FMU of this project gives is finite, and the independent variable reads the time */
+static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, const char *what) {
+    if (v->type == T_REAL && !isfinite(got->r))
+        host_die("%s: %s reads %g; every value an FMU of this project gives is finite", what, v->name, got->r);
+    if (idx == M.time_index && s->time_known && memcmp(&got->r, &s->time, sizeof s->time) != 0)
+        host_die("%s: the independent variable %s reads %.17g but the time is %.17g", what, v->name, got->r,
+                 s->time);
+}
+
+static int bool_bit(unsigned byte) { return (byte & 1) != 0; }
+
 /* fmi3_api.c's states are sealed in the envelope above; a buffer too small for a state is refused; an
  * accepted forged state is one the oracle cannot predict (check_unpredictable). */
-static void check_unpredictable(int k);
-static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, const char *what);
-static int bool_bit(unsigned byte);
-
 static void state_rules(void) {
     R = (Rules){.step = ST_STEP, .env_words = "the envelope's header and trailer", .small_refused = 1,
                 .env = {M.state_magic == HGS3_MAGIC ? HGS3_MAGIC : 0u, ENV_HEADER, M.id, "{another FMU's token}",
@@ -184,6 +173,31 @@ static void state_rules(void) {
     FN[F_DEPENDENCIES].mask = 0; /* providesPerElementDependencies: likewise */
 }
 
+/* ================================================================ loading */
+/* the four types the engine sets and reads back (T_*), then the other FMI 3.0 types, called as "other" */
+static const char *const TYPE_NAMES[VT_N] = {"Float64", "Int32",  "Boolean", "String", "Float32",
+                                             "Int8",    "UInt8",  "Int16",   "UInt16", "UInt32",
+                                             "Int64",   "UInt64", "Binary",  "Clock"};
+
+void engine_load(const char *target_dir) {
+    host_read_table(target_dir, 3, TYPE_NAMES, VT_N, 7, 1);
+    snprintf(M.so_path, sizeof M.so_path, "%s/binaries/x86_64-linux/%s.so", M.dir, M.identifier);
+    snprintf(M.resource, sizeof M.resource, "%s/resources/", M.dir); /* FMI 3.0: a path, '/' last */
+    g_fmu_handle = dlopen(M.so_path, RTLD_NOW | RTLD_LOCAL);
+    if (g_fmu_handle == NULL) host_fail_setup("cannot load %s: %s", M.so_path, dlerror());
+#define RESOLVE(f)                                                                 \
+    {                                                                              \
+        void *p = dlsym(g_fmu_handle, "fmi3" #f);                                  \
+        if (p == NULL) host_fail_setup("%s does not export fmi3" #f, M.so_path);   \
+        memcpy((void *)&A.f, &p, sizeof p);                                        \
+    }
+    FMI3_FUNCTIONS(RESOLVE)
+#undef RESOLVE
+    state_rules();
+}
+
+void engine_shutdown(void) {}
+
 /* ================================================================ the calls */
 /* name_mode 0 normal, 1 NULL, 2 empty, 3 long, 4 not UTF-8; token_mode 0 right, 1 wrong, 2 NULL, 3 empty;
  * res_mode 0 right, 1 NULL, 2 a file, 3 not UTF-8; cb_mode 0 logger, 1 none; kind 0 CS, 1 ME, 2 SE;
@@ -193,6 +207,7 @@ int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, 
     Slot *s = &g_slot[k];
     char name[4200];
     const char *token, *res, *nm = host_new_instance(k, name_mode, cb_mode, name, sizeof name);
+    fmi3LogMessageCallback log = cb_mode == 1 ? NULL : host_logger;
     int expect_null;
     fmi3ValueReference req[2] = {0, 1};
     fmi3Instance c;
@@ -204,16 +219,13 @@ int h_instantiate(int k, int name_mode, int kind, int token_mode, int res_mode, 
      * must raise an error" */
     expect_null = token_mode != 0 || name_mode == 1 || name_mode == 2 || kind != 0 ||
                   (event_mode && !M.has_event_mode) || (M.utf8 && (name_mode == 4 || res_mode == 3));
-    {
-        fmi3LogMessageCallback log = cb_mode == 1 ? NULL : host_logger;
-        if (kind == 1)
-            c = A.InstantiateModelExchange(nm, token, res, visible, logging, s, log);
-        else if (kind == 2)
-            c = A.InstantiateScheduledExecution(nm, token, res, visible, logging, s, log, NULL, NULL, NULL);
-        else
-            c = A.InstantiateCoSimulation(nm, token, res, visible, logging, event_mode, early_return,
-                                          n_required ? req : NULL, (size_t)n_required, s, log, NULL);
-    }
+    if (kind == 1)
+        c = A.InstantiateModelExchange(nm, token, res, visible, logging, s, log);
+    else if (kind == 2)
+        c = A.InstantiateScheduledExecution(nm, token, res, visible, logging, s, log, NULL, NULL, NULL);
+    else
+        c = A.InstantiateCoSimulation(nm, token, res, visible, logging, event_mode, early_return,
+                                      n_required ? req : NULL, (size_t)n_required, s, log, NULL);
     host_calls++;
     host_trace("fmi3Instantiate%s(slot %d, name %d, token %d, res %d, cb %d, event %d, early %d, required %d) -> %p",
           kind == 1 ? "ModelExchange" : kind == 2 ? "ScheduledExecution" : "CoSimulation", k, name_mode, token_mode,
@@ -260,35 +272,6 @@ int h_update_discrete(int k, int null_arg) {
                  A.UpdateDiscreteStates(s->c, null_arg ? NULL : &b[0], &b[1], &b[2], &b[3], &b[4], &next), null_arg,
                  what);
 }
-
-/* every Float64 an FMU of this project gives is finite, and the independent variable reads the time */
-static void check_read(const Slot *s, const EVar *v, int idx, const Known *got, const char *what) {
-    if (v->type == T_REAL && !isfinite(got->r))
-        host_die("%s: %s reads %g; every value an FMU of this project gives is finite", what, v->name, got->r);
-    if (idx == M.time_index && s->time_known && memcmp(&got->r, &s->time, sizeof s->time) != 0)
-        host_die("%s: the independent variable %s reads %.17g but the time is %.17g", what, v->name, got->r,
-                 s->time);
-}
-
-int api_set(void *c, int type, const uint32_t *vrs, size_t n, const void *x, size_t nv) {
-    switch (type) {
-    case T_REAL: return A.SetFloat64(c, vrs, n, (const fmi3Float64 *)x, nv);
-    case T_INTEGER: return A.SetInt32(c, vrs, n, (const fmi3Int32 *)x, nv);
-    case T_BOOLEAN: return A.SetBoolean(c, vrs, n, (const fmi3Boolean *)x, nv);
-    default: return A.SetString(c, vrs, n, (const fmi3String *)x, nv);
-    }
-}
-
-int api_get(void *c, int type, const uint32_t *vrs, size_t n, void *x, size_t nv) {
-    switch (type) {
-    case T_REAL: return A.GetFloat64(c, vrs, n, (fmi3Float64 *)x, nv);
-    case T_INTEGER: return A.GetInt32(c, vrs, n, (fmi3Int32 *)x, nv);
-    case T_BOOLEAN: return A.GetBoolean(c, vrs, n, (fmi3Boolean *)x, nv);
-    default: return A.GetString(c, vrs, n, (fmi3String *)x, nv);
-    }
-}
-
-static int bool_bit(unsigned byte) { return (byte & 1) != 0; }
 
 /* The other FMI 3.0 types (Float32 ... UInt64, Binary, Clock): every value reference must be one of a
  * variable of that type, else fmi3Error.  set: 1 setter, 0 getter. */
@@ -339,18 +322,6 @@ int h_other(int k, int type, int set, size_t n, const fmi3ValueReference *vrs, i
 #undef OTHER
     if (type == VT_CLOCK) return check(s, F_CLOCKS, r, expect_error, what);
     return check(s, set ? F_SET_OTHER : F_GET_OTHER, r, expect_error, what);
-}
-
-
-/* An instance that accepted a state the oracle cannot predict (corrupted, or forged and resealed): it
- * must still be consistent, every Float64 finite, then it is let go. */
-static void check_unpredictable(int k) {
-    int i;
-    for (i = 0; i < M.n_by_type[T_REAL] && g_slot[k].live && (g_slot[k].state & FN[F_GET].mask); i++) {
-        const EVar *v = &M.vars[M.by_type[T_REAL][i]];
-        h_get(k, T_REAL, 1, &v->vr, 0, 0, 0);
-    }
-    h_free_instance(k);
 }
 
 int h_do_step(int k, double t, double h, int no_prior, int null_mode) {

@@ -4,14 +4,13 @@
  * odd step sizes and times, FMU states and every mutation of a serialized state.  Where the versions call
  * different functions the engine does (battery_call, battery_blobs, battery_instances).
  */
-#define _GNU_SOURCE
 #include "fmi_host.h"
 
 #include <float.h>
 #include <math.h>
-#include <string.h>
 
-int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
+/* one value of a main type, the hostile value sel of each list (v: NULL for a variable of none) */
+static int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
     static const uint8_t zero[8] = {0};
     double x = host_real_value(sel, v, zero);
     int32_t iv = host_int_value(sel, v, zero);
@@ -21,8 +20,6 @@ int h_set_one(int k, int type, uint32_t vr, const EVar *v, unsigned sel) {
     host_put_bool(&bv, 0, R.bool_of(sel));
     return h_set(k, type, 1, &vr, values[type], 0, 0, 0);
 }
-
-int h_get_n(int k, int type, size_t n, const uint32_t *vrs) { return h_get(k, type, n, vrs, 0, 0, 0); }
 
 /* The calls both versions have, in battery_call: g 0-3 get, 4-7 set the main types; 8 an FMU state got, set
  * and freed, 9 serialized and deserialized; 10 debug logging; 11 NULL arrays; 12 NULL and 13 foreign states. */
@@ -83,21 +80,20 @@ static void battery_calls_in_states(void) {
 
 /* Every variable set to every interesting value in every state where it may or may not be set. */
 static void battery_values(void) {
-    const int states[3] = {ST_INST, ST_INIT, R.step};
     int si, vi;
     unsigned sel;
-    for (si = 0; si < 3; si++)
+    for (si = 0; si < 3; si++) /* battery_state: instantiated, initializationMode, stepping */
         for (vi = 0; vi < M.nvars; vi++) {
             const EVar *v = &M.vars[vi];
             unsigned nsel = v->type == T_REAL ? 33 : v->type == T_INTEGER ? 10
                           : v->type == T_BOOLEAN ? (unsigned)R.bool_values : 8;
             if (v->type >= T_MAIN) continue;
-            if (!bring_up(0, states[si])) continue;
+            if (!bring_up(0, battery_state(si))) continue;
             for (sel = 0; sel < nsel; sel++) {
                 if (g_slot[0].state == ST_ERR && !h_simple(0, F_RESET)) break;
-                if (g_slot[0].state != states[si] && !bring_up(0, states[si])) break;
+                if (g_slot[0].state != battery_state(si) && !bring_up(0, battery_state(si))) break;
                 h_set_one(0, v->type, v->vr, v, sel);
-                if (g_slot[0].live && (g_slot[0].state & (ST_INIT | R.step))) h_get_n(0, v->type, 1, &v->vr);
+                if (g_slot[0].live && (g_slot[0].state & (ST_INIT | R.step))) h_get(0, v->type, 1, &v->vr, 0, 0, 0);
                 if (g_slot[0].live && g_slot[0].state == R.step) h_do_step(0, g_slot[0].t_next, 1e-3, 0, 0);
             }
             end_sequence();
@@ -125,12 +121,10 @@ static void battery_steps(void) {
     }
     end_sequence();
     for (i = 0; i < (size_t)R.setup_cases; i++) { /* bad fmi2SetupExperiment / fmi3EnterInitializationMode */
-        if (!bring_up(0, ST_INST)) continue;
-        if (i == 0) h_setup(0, 0, 0.0, NAN, 0, 0.0);
-        if (i == 1) h_setup(0, 1, INFINITY, 0.0, 0, 0.0);
-        if (i == 2) h_setup(0, 0, 0.0, 1.0, 1, 0.5);
-        if (i == 3) h_setup(0, 0, 0.0, 0.0, 1, NAN);
-        if (i == 4) h_setup(0, 0, 0.0, -INFINITY, 1, 1.0);
+        /* tolerance defined, tolerance, start, stop defined, stop */
+        static const double bad[5][5] = {{0, 0.0, NAN, 0, 0.0}, {1, INFINITY, 0.0, 0, 0.0}, {0, 0.0, 1.0, 1, 0.5},
+                                         {0, 0.0, 0.0, 1, NAN}, {0, 0.0, -INFINITY, 1, 1.0}};
+        if (bring_up(0, ST_INST)) h_setup(0, (int)bad[i][0], bad[i][1], bad[i][2], (int)bad[i][3], bad[i][4]);
         end_sequence();
     }
 }
@@ -166,6 +160,25 @@ static void battery_states(void) {
         if (g_slot[0].state == ST_ERR) h_set_state(0, 0, 0);
     }
     end_sequence();
+}
+
+/* The serialized state of state 0 into buffers too small, too large or NULL, of NULL and foreign states, and
+ * the size asked with NULL arguments, twice (the end of battery_blobs). */
+void battery_serialize_cases(void) {
+    int i;
+    for (i = 0; g_slot[0].live && i < 2; i++) {
+        h_serialize(0, 0, 1, -1 - i);
+        h_serialize(0, 0, 1, 7);
+        h_serialize(0, 0, 1, 1 << 20); /* pythonfmu copied this much out of a 100-byte state */
+        h_serialize(0, 0, 1, TINY + 8);
+        h_serialize(0, 0, 1, BAD_STATE);
+        h_serialize(0, 0, 1, BAD_STATE + 1);
+        if (R.null_buf) h_serialize(0, 0, 1, NULL_BUF), h_ser_size(0, 0, 1, NULL);
+        h_ser_size(0, 0, 2, NULL);
+        h_ser_size(0, 0, 3, NULL);
+        h_get_state(0, 1, 2);
+        h_set_state(0, 0, 0); /* nothing if state 0 went with a failed overwrite */
+    }
 }
 
 /* Several instances side by side, a state of one used with another, frees in every order (a battery_instances
@@ -214,19 +227,15 @@ void engine_battery(void) {
 /* ================================================================ leak per instantiate/free cycle */
 /* The soak's cycle: instantiate, initialize, 10 steps, get the Reals / Float64s, (FMI 3.0: an FMU state
  * got and left to the FMU's free instance), terminate, free. */
-static void one_cycle(void) {
+void battery_cycle(void) {
     int i;
     uint32_t vr[MAXN];
     size_t n = 0;
     if (!bring_up(0, R.step)) host_die("cycle: initialization failed");
     for (i = 0; i < 10; i++) h_do_step(0, i * 1e-3, 1e-3, 0, 0);
     for (i = 0; i < M.n_by_type[T_REAL] && n < MAXN; i++) vr[n++] = M.vars[M.by_type[T_REAL][i]].vr;
-    if (n) h_get_n(0, T_REAL, n, vr);
+    if (n) h_get(0, T_REAL, n, vr, 0, 0, 0);
     if (R.cycle_state && M.can_get_set) h_get_state(0, 0, 0);
     h_simple(0, F_TERMINATE);
     end_sequence();
-}
-
-double engine_cycles(int warmup, int cycles, double *rss_per_cycle) {
-    return host_cycles(one_cycle, warmup, cycles, rss_per_cycle);
 }

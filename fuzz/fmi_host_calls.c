@@ -20,7 +20,7 @@ Blob g_blob[NBLOBS];
 /* ================================================================ the oracle */
 int host_any_fatal;
 
-const char *st_name(int s) {
+static const char *st_name(int s) {
     switch (s) {
     case ST_INST: return "instantiated";
     case ST_INIT: return "initializationMode";
@@ -70,7 +70,8 @@ int check(Slot *s, int f, int st, int expect_error, const char *what) {
     return allowed && st <= 1; /* fmi3Discard: "the FMU is in the same state as before the call" */
 }
 
-int host_may_set(const EVar *v, int state) {
+/* May v be set in the oracle state?  0: no (fmi2Error / fmi3Error), 1: yes, 2: not judged */
+static int may_set(const EVar *v, int state) {
     if (v->variability == VA_CONSTANT || v->causality == CA_INDEPENDENT) return 0;
     if (v->causality == CA_STRUCTURAL) return 2; /* configuration mode: not driven */
     if (state == ST_INST) return v->causality == CA_INPUT || v->initial == IN_EXACT || v->initial == IN_APPROX;
@@ -130,18 +131,20 @@ int host_instance_up(int k, void *c, int name_mode) {
     return 1;
 }
 
+static void forget_state(HState *h) {
+    host_known_free(h->snap, M.nvars);
+    memset(h, 0, sizeof *h);
+}
 
-static void drop_states_of(int k) {
-    int j;
-    for (j = 0; j < NSTATES; j++)
-        if (g_state[j].used && g_state[j].owner == k) {
-            host_known_free(g_state[j].snap, M.nvars);
-            memset(&g_state[j], 0, sizeof g_state[j]);
-        }
+static void forget_blob(Blob *b) {
+    free(b->d);
+    host_known_free(b->snap, M.nvars);
+    memset(b, 0, sizeof *b);
 }
 
 void h_free_instance(int k) {
     Slot *s = &g_slot[k];
+    int j;
     if (!s->live) return;
     begin(s);
     api_free_instance(s->c);
@@ -149,7 +152,8 @@ void h_free_instance(int k) {
     host_trace("%s(slot %d) [%s]", fn_name(F_FREE), k, st_name(s->state));
     /* fmi2FreeInstance / fmi3FreeInstance free all the memory the FMU's functions allocated (FMI 2.0
      * section 2.1.5, FMI 3.0 section 2.3.1), so the FMU states the host did not free are gone as well */
-    drop_states_of(k);
+    for (j = 0; j < NSTATES; j++)
+        if (g_state[j].used && g_state[j].owner == k) forget_state(&g_state[j]);
     host_known_free(s->known, M.nvars);
     memset(s, 0, sizeof *s);
 }
@@ -224,7 +228,8 @@ int host_step_expect(const Slot *s, double t, double h) {
 }
 
 /* ================================================================ values set and read */
-void host_as_known(int type, size_t n, const void *values, size_t bool_size, Known *out) {
+/* n values of a main type as Known (bool_size: of the version's Boolean) */
+static void as_known(int type, size_t n, const void *values, size_t bool_size, Known *out) {
     size_t i;
     memset(out, 0, n * sizeof *out);
     for (i = 0; i < n; i++) {
@@ -235,8 +240,10 @@ void host_as_known(int type, size_t n, const void *values, size_t bool_size, Kno
     }
 }
 
-int host_set_expect(const Slot *s, int f, int type, size_t n, const uint32_t *vrs, const Known *vals,
-                    int null_vr, int null_val, int *bad_utf8) {
+/* What setting n values (vals, unless null_val) with function f must give (1: fmi2Error / fmi3Error);
+ * *bad_utf8: a string is not UTF-8 */
+static int set_expect(const Slot *s, int f, int type, size_t n, const uint32_t *vrs, const Known *vals,
+                      int null_vr, int null_val, int *bad_utf8) {
     int expect_error = n > 0 && (null_vr || null_val);
     size_t i;
     *bad_utf8 = 0;
@@ -245,15 +252,16 @@ int host_set_expect(const Slot *s, int f, int type, size_t n, const uint32_t *vr
     if (*bad_utf8 && M.utf8) expect_error = 1;
     for (i = 0; i < n && !null_vr; i++) {
         const EVar *v = host_var_of(type, vrs[i], NULL);
-        if (v == NULL || ((s->state & FN[f].mask) && host_may_set(v, s->state) == 0)) expect_error = 1;
+        if (v == NULL || ((s->state & FN[f].mask) && may_set(v, s->state) == 0)) expect_error = 1;
         if (!null_val && type == T_REAL && !isfinite(vals[i].r)) expect_error = 1;
         if (!null_val && type == T_STRING && vals[i].s == NULL) expect_error = 1;
     }
     return expect_error;
 }
 
-void host_describe(char *what, size_t cap, const char *name, int k, size_t n, const size_t *nv, int type,
-                   const uint32_t *vrs, const Known *vals, int null_vr, int null_val) {
+/* "name(slot k, n N[, nValues NV], vr[0] V[, value[0] X][, vr NULL][, value NULL])" (nv, vals: NULL for none) */
+static void describe(char *what, size_t cap, const char *name, int k, size_t n, const size_t *nv, int type,
+                     const uint32_t *vrs, const Known *vals, int null_vr, int null_val) {
     char nvs[40] = "", val[48] = "";
     if (nv) snprintf(nvs, sizeof nvs, ", nValues %lu", (unsigned long)*nv);
     if (vals)
@@ -264,7 +272,8 @@ void host_describe(char *what, size_t cap, const char *name, int k, size_t n, co
              n && !null_vr ? (unsigned)vrs[0] : 0u, val, null_vr ? ", vr NULL" : "", null_val ? ", value NULL" : "");
 }
 
-void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known *vals, int ok) {
+/* after a set of n main-type values (vals: the values as Known) that succeeded (ok) or not */
+static void remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known *vals, int ok) {
     size_t i, j;
     for (i = 0; i < n; i++) {
         int idx;
@@ -272,8 +281,7 @@ void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known
         Known *kn;
         if (v == NULL || !host_tracked(v)) continue;
         kn = &s->known[idx];
-        free(kn->s);
-        memset(kn, 0, sizeof *kn);
+        host_known_clear(kn, 1);
         if (!ok) continue; /* not applied, or partly: unknown */
         *kn = vals[i];
         kn->known = 1;
@@ -288,15 +296,13 @@ void host_remember(Slot *s, int type, size_t n, const uint32_t *vrs, const Known
         for (j = i + 1; j < n; j++)
             if (vrs[i] == vrs[j]) {
                 int idx;
-                if (host_var_of(type, vrs[i], &idx) && host_tracked(&M.vars[idx])) {
-                    free(s->known[idx].s);
-                    memset(&s->known[idx], 0, sizeof(Known));
-                }
+                if (host_var_of(type, vrs[i], &idx) && host_tracked(&M.vars[idx])) host_known_clear(&s->known[idx], 1);
             }
 }
 
-void host_check_read(const Slot *s, int type, size_t n, const uint32_t *vrs, const Known *got, const char *what,
-                     void (*extra)(const Slot *s, const EVar *v, int idx, const Known *got, const char *what)) {
+/* after a get that succeeded: got[i] must read what was set last; extra(v, idx, i) first checks more */
+static void check_read(const Slot *s, int type, size_t n, const uint32_t *vrs, const Known *got, const char *what,
+                       void (*extra)(const Slot *s, const EVar *v, int idx, const Known *got, const char *what)) {
     size_t i;
     for (i = 0; i < n; i++) {
         int idx;
@@ -345,10 +351,10 @@ int h_set(int k, int type, size_t n, const uint32_t *vrs, const void *values, in
     Known vals[MAXN];
     char what[200];
     if (!s->live) return 0;
-    if (!null_val) host_as_known(type, n, values, R.bool_size, vals);
-    expect_error = host_set_expect(s, R.set_fn[type], type, n, vrs, vals, null_vr, null_val, &bad_utf8);
+    if (!null_val) as_known(type, n, values, R.bool_size, vals);
+    expect_error = set_expect(s, R.set_fn[type], type, n, vrs, vals, null_vr, null_val, &bad_utf8);
     if (nvalues_delta != 0) expect_error = 1; /* every variable is a scalar (the table has no dimensions) */
-    host_describe(what, sizeof what, R.set_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, vals, null_vr,
+    describe(what, sizeof what, R.set_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, vals, null_vr,
                   null_val);
     begin(s);
     r = api_set(s->c, type, null_vr ? NULL : vrs, n, null_val ? NULL : values, nv);
@@ -356,7 +362,7 @@ int h_set(int k, int type, size_t n, const uint32_t *vrs, const void *values, in
     ok = check(s, R.set_fn[type], r, expect_error, what);
     if (null_vr || null_val || !s->live) return ok;
     if (r == 2 && !R.discard_state) return ok; /* "in the same state as before the call": nothing was set */
-    host_remember(s, type, n, vrs, vals, ok);
+    remember(s, type, n, vrs, vals, ok);
     return ok;
 }
 
@@ -375,14 +381,14 @@ int h_get(int k, int type, size_t n, const uint32_t *vrs, int null_vr, int null_
     if (nvalues_delta != 0) expect_error = 1;
     for (i = 0; i < n && !null_vr; i++)
         if (host_var_of(type, vrs[i], NULL) == NULL) expect_error = 1;
-    host_describe(what, sizeof what, R.get_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, NULL, null_vr,
+    describe(what, sizeof what, R.get_name[type], k, n, R.n_values ? &nv : NULL, type, vrs, NULL, null_vr,
                   null_val);
     begin(s);
     ok = check(s, R.get_fn[type], api_get(s->c, type, null_vr ? NULL : vrs, n, null_val ? NULL : arrays[type], nv),
                expect_error, what);
     if (!ok || null_vr || null_val) return ok;
-    host_as_known(type, n, arrays[type], R.bool_size, got);
-    host_check_read(s, type, n, vrs, got, what, R.check_read);
+    as_known(type, n, arrays[type], R.bool_size, got);
+    check_read(s, type, n, vrs, got, what, R.check_read);
     return ok;
 }
 
@@ -394,7 +400,7 @@ static int free_state_slot(void) {
     return -1;
 }
 
-void *foreign_pointer(int which) {
+static void *foreign_pointer(int which) {
     static uint64_t zeros[64];
     int k;
     if (which == 1) return zeros;
@@ -403,9 +409,25 @@ void *foreign_pointer(int which) {
     return zeros;
 }
 
-static void forget_state(HState *h) {
+/* After a call that returned a state into h: over the state h held (held), or a fresh one for the free h.  A
+ * failed call must not return a fresh state (it leaks); what an overwritten state holds after a failure, and
+ * which instance owns it, is not defined, so the host forgets it (the FMU frees it with its instance).  A
+ * successful one must return a state, which instance k now owns.  1: it did, the caller says what h holds. */
+static int took_state(int ok, int k, HState *h, int held, void *fresh, const char *what) {
+    if (!ok) {
+        if (!held && fresh != NULL && g_slot[k].state != ST_FATAL)
+            host_die("%s failed but returned a state (it leaks)", what);
+        if (held) forget_state(h);
+        return 0;
+    }
+    if ((held ? h->s : fresh) == NULL) host_die("%s returned %s but no state", what, status_name(0));
+    if (!held) {
+        h->used = 1;
+        h->s = fresh;
+    }
+    h->owner = k; /* an overwritten state now belongs to the instance that overwrote it */
     host_known_free(h->snap, M.nvars);
-    memset(h, 0, sizeof *h);
+    return 1;
 }
 
 int h_get_state(int k, int j, int mode) {
@@ -431,22 +453,7 @@ int h_get_state(int k, int j, int mode) {
              mode == 1 ? ", NULL" : "");
     begin(s);
     ok = check(s, F_GET_STATE, api_get_state(s->c, mode == 1 ? NULL : dst), expect_error, what);
-    if (mode == 1) return ok;
-    if (!ok) {
-        if (!h->used && fresh != NULL && s->state != ST_FATAL)
-            host_die("%s failed but returned a state (it leaks)", what);
-        /* what a state holds, and which instance owns it, after a failed overwrite is not defined:
-         * the host forgets it (the FMU frees it with its instance) */
-        if (h->used) forget_state(h);
-        return 0;
-    }
-    if (*dst == NULL) host_die("%s returned %s but no state", what, status_name(0));
-    if (!h->used) {
-        h->used = 1;
-        h->s = fresh;
-    }
-    h->owner = k; /* an overwritten state now belongs to the instance that overwrote it */
-    host_known_free(h->snap, M.nvars);
+    if (mode == 1 || !took_state(ok, k, h, h->used, fresh, what)) return ok;
     h->snap = host_known_copy(s->known, M.nvars);
     h->taken = s->state;
     h->tainted = 0;
@@ -580,8 +587,7 @@ int h_serialize(int k, int j, int b, int delta) {
     }
     if (R.sealed_written && R.env.magic && !host_sealed(&R.env, buf, n))
         host_die("%s wrote a blob whose envelope is not valid", what);
-    free(bl->d);
-    host_known_free(bl->snap, M.nvars);
+    forget_blob(bl);
     bl->used = 1;
     bl->d = buf;
     bl->n = n;
@@ -597,7 +603,7 @@ int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *
     Slot *s = &g_slot[k];
     Blob *bl = &g_blob[b];
     const char *name = fn_name(F_DESER);
-    int into = -1, j, ok;
+    int into = -1, held, j, ok;
     void *fresh = NULL, **dst = &fresh;
     Mutant mu;
     char what[128];
@@ -625,28 +631,17 @@ int h_deserialize(int k, int b, int m, unsigned arg, unsigned x, const uint8_t *
         free(mu.d);
         return 0;
     }
+    held = into >= 0;
+    if (!held) into = free_state_slot(); /* the call changes no slot: the same one is free after it */
     snprintf(what, sizeof what, "%s(slot %d, %lu bytes, mutation %d%s)", name, k, (unsigned long)mu.n, m,
-             into >= 0 ? ", into a held state" : "");
+             held ? ", into a held state" : "");
     begin(s);
     ok = check(s, F_DESER, api_deserialize(s->c, mu.null_ptr ? NULL : mu.d, mu.n, dst),
                !M.can_serialize || mu.null_ptr || (mu.corrupt && R.env.magic) ||
                    (mu.bad_word && R.env.magic && (R.bad_word_any || m == 5)),
                what);
     free(mu.d);
-    if (!ok) {
-        if (into < 0 && fresh != NULL && s->state != ST_FATAL)
-            host_die("%s failed but returned a state (it leaks)", what);
-        if (into >= 0) forget_state(&g_state[into]); /* as for a failed overwrite in h_get_state */
-        return 0;
-    }
-    if (*dst == NULL) host_die("%s returned %s but no state", what, status_name(0));
-    if (into < 0) {
-        into = free_state_slot();
-        g_state[into].used = 1;
-        g_state[into].s = fresh;
-    }
-    g_state[into].owner = k;
-    host_known_free(g_state[into].snap, M.nvars);
+    if (!took_state(ok, k, &g_state[into], held, fresh, what)) return 0;
     if (mu.corrupt || mu.forged) {
         g_state[into].snap = host_known_new(M.nvars);
         g_state[into].taken = mu.taken ? mu.taken : ST_ERR;
@@ -670,11 +665,7 @@ void host_drop_states(int free_odd_only) {
             h_free_state(g_state[j].owner, j, 0); /* the others: left to the FMU's free instance */
     for (k = 0; k < NSLOTS; k++) h_free_instance(k);
     for (j = 0; j < NSTATES; j++) forget_state(&g_state[j]);
-    for (j = 0; j < NBLOBS; j++) {
-        free(g_blob[j].d);
-        host_known_free(g_blob[j].snap, M.nvars);
-        memset(&g_blob[j], 0, sizeof g_blob[j]);
-    }
+    for (j = 0; j < NBLOBS; j++) forget_blob(&g_blob[j]);
 }
 
 /* ================================================================ the fuzz decoder */
@@ -826,22 +817,17 @@ static void run_op(Reader *r) {
 
 const char *engine_identifier(void) { return M.identifier; }
 
-void engine_run(const uint8_t *data, size_t size, int max_ops) { host_run(data, size, max_ops); }
+void engine_run(const uint8_t *data, size_t size, int max_ops) {
+    Reader r = {data, size, 0};
+    int ops = 0;
+    host_trace_reset();
+    while (r.i < r.n && ops++ < max_ops) run_op(&r);
+    end_sequence();
+}
 
 /* load everything the first instance loads (the guard's inner library, Python) before fuzzing, so that
  * coverage counters and one-time allocations are not attributed to the first input (OP_BRING_UP, the last op) */
 void engine_warm_up(void) {
     const uint8_t in[3] = {(uint8_t)(engine_nops - 1), 0, 0};
-    host_run(in, 3, 8);
-}
-
-void host_run(const uint8_t *data, size_t size, int max_ops) {
-    Reader r;
-    int ops = 0;
-    r.p = data;
-    r.n = size;
-    r.i = 0;
-    host_trace_reset();
-    while (r.i < r.n && ops++ < max_ops) run_op(&r);
-    end_sequence();
+    engine_run(in, 3, 8);
 }
