@@ -5,11 +5,12 @@
 Each engine runs the random road with NPC at h = 1 ms (the scenario of benchmarks/bench_cosim.py) in a child
 process under ``valgrind --tool=callgrind``, once for T and once for 2 T of simulated time; the difference of
 the two instruction counts divided by T / h is the cost of one communication step, start-up, loading and
-initialization cancelled out.  Where the steps run inside one C function on the calling thread (cosim's C
-kernel, ``hers_run_steps``; libcosim's ``cosim_execution_simulate_until``) only the instructions inside it are
-counted (callgrind's ``--toggle-collect``): the Python around it (its garbage collector, its hashing) would
-otherwise add thousands of instructions of noise per step.  The Python loop and Ecos (which steps on worker
-threads) are counted whole, with PYTHONHASHSEED fixed; take their figures to a few percent.  Engines: cosim's master with its C kernel (``cosim-gs``, ``cosim-jacobi``) and
+initialization cancelled out.  Where the steps run in C on the calling thread, called through ctypes (cosim's
+C kernel, libcosim's ``simulate_until``), only the instructions inside libffi's ``ffi_call`` are counted
+(callgrind's ``--toggle-collect``): the steps and every other C call of the run, which cancel in the
+difference, but not the Python around them (its garbage collector, its hashing), which put thousands of
+instructions of noise into a step's figure.  The Python loop and Ecos (which steps on worker threads) are
+counted whole, with PYTHONHASHSEED fixed; take their figures to a few percent.  Engines: cosim's master with its C kernel (``cosim-gs``, ``cosim-jacobi``) and
 its Python loop (``cosim-python-gs``) on the native build, cosim on the pythonfmu build (``cosim-gs-pythonfmu``),
 libcosim on the calling thread without recording (``libcosim``) and Ecos without recording (``ecos``).
 Divided by the instructions per microsecond a core retires on such code (from a timed run of the same
@@ -45,15 +46,14 @@ elif engine == "ecos":
 """
 
 ENGINES = ("cosim-gs", "cosim-jacobi", "cosim-python-gs", "cosim-gs-pythonfmu", "libcosim", "ecos")
-#: the C function the steps of an engine run in (on the calling thread), where it has one
-STEP_FUNCTION = {"cosim-gs": "hers_run_steps", "cosim-jacobi": "hers_run_steps",
-                 "cosim-gs-pythonfmu": "hers_run_steps", "libcosim": "cosim_execution_simulate_until"}
+#: the engines whose steps run in C on the calling thread, called through ctypes
+IN_FFI_CALL = ("cosim-gs", "cosim-jacobi", "cosim-gs-pythonfmu", "libcosim")
 
 
 def instructions(engine, ssp, seconds, work):
     out = work / f"{engine}-{seconds}.out"
     code = CHILD.format(root=str(ROOT), engine=engine, ssp=str(ssp), seconds=float(seconds))
-    toggle = [f"--toggle-collect={STEP_FUNCTION[engine]}"] if engine in STEP_FUNCTION else []
+    toggle = ["--collect-atstart=no", "--toggle-collect=ffi_call*"] if engine in IN_FFI_CALL else []
     proc = subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", *toggle, sys.executable,
                            "-c", code], capture_output=True, text=True, env={**os.environ, "PYTHONHASHSEED": "0"})
     if proc.returncode:
