@@ -265,7 +265,9 @@ static fmi2Status check_values(Guard *g, const char *fname, int type, int set, c
         const GuardVar *v = find_var(type, vr[i]);
         if (v == NULL) return unknown_vr(g, fname, type, vr[i]);
         if (!set) continue;
-        if ((rule = not_settable(v, g->core.state)) != NULL)
+        /* an input is settable in every state a setter is allowed in (M_SET): not_settable only for others */
+        if ((v->causality != C_INPUT || v->variability == V_CONSTANT) &&
+            (rule = not_settable(v, g->core.state)) != NULL)
             return reject(g, "%s: %s (vr %u, causality=%s, variability=%s) cannot be set in state "
                              "%s: %s", fname, v->name, (unsigned)v->vr, causality_names[v->causality],
                           variability_names[v->variability], core_state_name(&g->core, g->core.state), rule);

@@ -104,9 +104,14 @@ static fmi2Status native_Reset(fmi2Component c) {
 ACCESSOR(Get, Real, , fmi2Real, value[i] = slave_get_real(in->slave, vr[i]))
 ACCESSOR(Get, Integer, , fmi2Integer, value[i] = slave_get_int(in->slave, vr[i]))
 ACCESSOR(Get, Boolean, , fmi2Boolean, value[i] = slave_get_int(in->slave, vr[i]) ? fmi2True : fmi2False)
-ACCESSOR(Set, Real, const, fmi2Real, slave_set_real(in->slave, vr[i], value[i]))
 ACCESSOR(Set, Integer, const, fmi2Integer, slave_set_integer(in->slave, vr[i], value[i]))
 ACCESSOR(Set, Boolean, const, fmi2Boolean, slave_set_boolean(in->slave, vr[i], value[i]))
+
+static fmi2Status native_SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
+    INNER(c);
+    slave_set_reals(in->slave, vr, nvr, value); /* one call for all: the kernel sets many inputs a step */
+    return fmi2OK;
+}
 
 static fmi2Status native_GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
     return nvr == 0 ? fmi2OK : unsupported((Inner *)c, "fmi2GetString (the model has no String variables)");

@@ -283,7 +283,8 @@ ACCESSOR(Get, Float64, HV_REAL, fmi3Float64, , 0,
          values[i] = VR == TIME_VR ? f->time : slave_get_real(f->slave, VR), fmi3OK)
 ACCESSOR(Get, Int32, HV_INTEGER, fmi3Int32, , 0, values[i] = slave_get_int(f->slave, VR), fmi3OK)
 ACCESSOR(Get, Boolean, HV_BOOLEAN, fmi3Boolean, , 0, values[i] = slave_get_int(f->slave, VR) != 0, fmi3OK)
-ACCESSOR(Set, Float64, HV_REAL, fmi3Float64, const, 1, slave_set_real(f->slave, VR, values[i]), finish(f, HS_OK))
+ACCESSOR(Set, Float64, HV_REAL, fmi3Float64, const, 1, (void)0,
+         (slave_set_reals(f->slave, valueReferences, nValueReferences, values), finish(f, HS_OK)))
 ACCESSOR(Set, Int32, HV_INTEGER, fmi3Int32, const, 1, slave_set_integer(f->slave, VR, values[i]), finish(f, HS_OK))
 ACCESSOR(Set, Boolean, HV_BOOLEAN, fmi3Boolean, const, 1, slave_set_boolean(f->slave, VR, values[i] ? 1 : 0),
          finish(f, HS_OK))

@@ -250,12 +250,15 @@ static void refuse(Slave *S, const HersVar *v, double x, long long ix) {
     slave_log(S, HS_ERROR, buf);
 }
 
-void slave_set_real(Slave *S, uint32_t vr, double x) {
-    const HersVar *v = slave_var(vr);
-    if (v == NULL || v->type != HV_REAL) return;
-    /* an output: pythonfmu's plain setattr, used by state restore only */
-    if (v->causality == HC_OUTPUT || real_ok(v, x)) *real_at(&S->s.v, v) = x;
-    else refuse(S, v, x, 0);
+void slave_set_reals(Slave *S, const uint32_t *vr, size_t n, const double *x) {
+    size_t i;
+    for (i = 0; i < n; i++) {
+        const HersVar *v = slave_var(vr[i]);
+        if (v == NULL || v->type != HV_REAL) continue;
+        /* an output: pythonfmu's plain setattr, used by state restore only */
+        if (v->causality == HC_OUTPUT || real_ok(v, x[i])) *real_at(&S->s.v, v) = x[i];
+        else refuse(S, v, x[i], 0);
+    }
 }
 
 void slave_set_integer(Slave *S, uint32_t vr, int32_t x) {

@@ -106,9 +106,9 @@ int slave_check_integer(const HersVar *v, long long x, PyStr *msg);
  * model_interface.h): raise HersValueError with the first problem, in the words of the setters' check (in
  * Python both are hers_fmu.quantity.problem); returns 0 or -1 */
 int slave_check_fields(const Slave *S, const uint32_t *vrs, int n, PyErr *e);
-/* set one variable as HersSlave's setters do (invalid values are logged at error and not set);
- * the value reference must be a variable of this type (the FMI layer checks it) */
-void slave_set_real(Slave *S, uint32_t vr, double x);
+/* set variables as HersSlave's setters do, in order (invalid values are logged at error and not set);
+ * the value references must be variables of this type (the FMI layer checks them) */
+void slave_set_reals(Slave *S, const uint32_t *vr, size_t n, const double *x);
 void slave_set_integer(Slave *S, uint32_t vr, int32_t x);
 void slave_set_boolean(Slave *S, uint32_t vr, int32_t x);
 static inline double slave_get_real(const Slave *S, uint32_t vr) {
