@@ -235,9 +235,9 @@ int slave_do_step(Slave *S, double t, double h) {
 }
 
 /* ------------------------------------------------------------------------------ get / set */
-/* HersSlave.check passes (slave_check_real would give no message): the setters' fast path */
-static int real_ok(const HersVar *v, double x) {
-    return isfinite(x) && !(v->positive && !(x > 0.0)) && !((v->has_lo && x < v->lo) || (v->has_hi && x > v->hi));
+/* HersSlave.check passes for a finite x (slave_check_real would give no message): the setters' fast path */
+static int finite_real_ok(const HersVar *v, double x) {
+    return !(v->positive && !(x > 0.0)) && !((v->has_lo && x < v->lo) || (v->has_hi && x > v->hi));
 }
 
 /* the message of a refused value, logged (the buffer is only on the stack when a value is refused) */
@@ -253,10 +253,9 @@ static void refuse(Slave *S, const HersVar *v, double x, long long ix) {
 void slave_set_reals(Slave *S, const uint32_t *vr, size_t n, const double *x) {
     size_t i;
     for (i = 0; i < n; i++) {
-        const HersVar *v = slave_var(vr[i]);
-        if (v == NULL || v->type != HV_REAL) continue;
+        const HersVar *v = &MODEL_VARIABLES[vr[i]];
         /* an output: pythonfmu's plain setattr, used by state restore only */
-        if (v->causality == HC_OUTPUT || real_ok(v, x[i])) *real_at(&S->s.v, v) = x[i];
+        if (v->causality == HC_OUTPUT || finite_real_ok(v, x[i])) *real_at(&S->s.v, v) = x[i];
         else refuse(S, v, x[i], 0);
     }
 }

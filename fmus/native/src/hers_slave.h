@@ -107,7 +107,8 @@ int slave_check_integer(const HersVar *v, long long x, PyStr *msg);
  * Python both are hers_fmu.quantity.problem); returns 0 or -1 */
 int slave_check_fields(const Slave *S, const uint32_t *vrs, int n, PyErr *e);
 /* set variables as HersSlave's setters do, in order (invalid values are logged at error and not set);
- * the value references must be variables of this type (the FMI layer checks them) */
+ * the value references must be variables of this type (the FMI layer checks them), and the Reals
+ * finite (both shells refuse the others first) */
 void slave_set_reals(Slave *S, const uint32_t *vr, size_t n, const double *x);
 void slave_set_integer(Slave *S, uint32_t vr, int32_t x);
 void slave_set_boolean(Slave *S, uint32_t vr, int32_t x);
