@@ -122,6 +122,7 @@ static const char *set_rule(unsigned state) {
 static fmi3Status check_values(Fmu3 *f, const char *fname, int type, int set, const fmi3ValueReference vr[],
                                size_t nvr, const void *values, size_t nValues) {
     size_t i;
+    unsigned settable;
     if (nvr > 0 && (vr == NULL || values == NULL))
         return reject(f, "%s: valueReferences or values is NULL but nValueReferences = %lu", fname, (unsigned long)nvr);
     if (nValues != nvr)
@@ -132,11 +133,14 @@ static fmi3Status check_values(Fmu3 *f, const char *fname, int type, int set, co
         if ((v == NULL || v->type != type) && !(type == HV_REAL && vr[i] == TIME_VR))
             return unknown_vr(f, fname, type, vr[i]);
     }
+    /* the causalities settable in this state: inputs, and before step mode parameters */
+    settable = f->core.state == S_STEP ? 1u << HC_INPUT : (1u << HC_INPUT) | (1u << HC_PARAMETER);
     for (i = 0; set && i < nvr; i++) {
-        const HersVar *v = slave_var(vr[i]);
+        const HersVar *v;
         if (vr[i] == TIME_VR)
             return reject(f, "%s: time (vr %u, causality=independent) cannot be set", fname, (unsigned)vr[i]);
-        if (v->causality == HC_OUTPUT || (f->core.state == S_STEP && v->causality != HC_INPUT))
+        v = &MODEL_VARIABLES[vr[i]]; /* a variable of the type: the loop above checked it */
+        if (!(settable >> v->causality & 1u))
             return reject(f, "%s: %s (vr %u, causality=%s) cannot be set in state %s: %s", fname, v->name,
                           (unsigned)v->vr, causality_names[v->causality], core_state_name(&f->core, f->core.state),
                           set_rule(f->core.state));
