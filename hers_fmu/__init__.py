@@ -12,6 +12,9 @@ Modules (one concept each; none of them knows about FMI):
 - `vehicle`: the quarter car, Eq. 1-2, and its communication step.
 - `road`: bump Eq. 42, random road Eq. 43, sine, sweep, impulse.
 - `metrics`: RMS, peaks, ISO 2631-1 Wk, tyre load, power (numpy/scipy).
+- `simulate`: the monolithic closed loop without FMI, the reference.
+- `stationary`: exact stationary RMS of the linear quarter car on the Eq. 43 road (Lyapunov; numpy/scipy).
+- `seeds`: the mean over seeds and paired differences with Student t intervals (numpy/scipy).
 
 `hesa`, `control`, `vehicle` and `road` use only the standard library, so they
 run inside an FMU with nothing but a Python interpreter.
