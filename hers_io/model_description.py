@@ -44,7 +44,8 @@ class Variable:
         The type element's tag: Real, Integer, Boolean, String, Enumeration (FMI 2.0), or the
         variable's own tag (FMI 3.0: Float64, Int32, ...).
     causality, variability : str
-        The attributes, or the standard's defaults ("local"; "continuous" for floats, else "discrete").
+        The attributes, or the standard's defaults ("local"; "continuous", in FMI 3.0 for floats only,
+        else "discrete").
     initial : str or None
         The attribute, or `default_initial`.
     start, min, max, unit, description : str or None
@@ -123,7 +124,8 @@ def _variable(el, fmi3):
         if typed is None:
             raise ValueError(f"variable {el.get('name')!r} has no type element")
     causality = el.get("causality", "local")
-    variability = el.get("variability", "continuous" if typed.tag in _FLOATS else "discrete")
+    # absent: FMI 2.0 section 2.2.7 says continuous whatever the type; FMI 3.0 continuous for floats only
+    variability = el.get("variability", "continuous" if not fmi3 or typed.tag in _FLOATS else "discrete")
     start = typed.get("start")
     if start is None and fmi3 and typed.tag in ("String", "Binary"):  # FMI 3.0 writes <Start value="..."/>
         child = typed.find("Start")

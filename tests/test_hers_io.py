@@ -63,3 +63,14 @@ def test_a_scalar_variable_without_a_type_is_refused():
           b'</ModelVariables></fmiModelDescription>'
     with pytest.raises(ValueError, match="'v' has no type element"):
         MD.read(bad)
+
+
+def test_absent_variability_follows_each_version():
+    """FMI 2.0 (section 2.2.7): continuous whatever the type; FMI 3.0: continuous for floats, else discrete."""
+    fmi2 = b'<fmiModelDescription fmiVersion="2.0"><ModelVariables><ScalarVariable name="i" valueReference="0" ' \
+           b'causality="output"><Integer/></ScalarVariable></ModelVariables></fmiModelDescription>'
+    fmi3 = b'<fmiModelDescription fmiVersion="3.0"><ModelVariables><Int32 name="i" valueReference="0" ' \
+           b'causality="output"/><Float32 name="x" valueReference="1" causality="output"/></ModelVariables>' \
+           b'</fmiModelDescription>'
+    assert [(v.variability, v.initial) for v in MD.read(fmi2).variables] == [("continuous", "calculated")]
+    assert [v.variability for v in MD.read(fmi3).variables] == ["discrete", "continuous"]

@@ -152,15 +152,12 @@ def generate_header(model_description_xml: bytes | str, python: BuildingPython |
     tables: dict[str, dict[int, tuple]] = {t: {} for t in _TYPES}
     for v in md.variables:
         vtype = "Integer" if v.type == "Enumeration" else v.type
-        # FMI 2.0 section 2.2.7: variability defaults to continuous whatever the type
-        variability = v.element.get("variability", "continuous")
-        if v.causality not in _CAUSALITY or variability not in _VARIABILITY:
-            raise ValueError(f"variable {v.name!r}: bad causality/variability {v.causality!r}/{variability!r}")
-        initial = v.element.get("initial") or model_description.default_initial(v.causality, variability)
+        if v.causality not in _CAUSALITY or v.variability not in _VARIABILITY:
+            raise ValueError(f"variable {v.name!r}: bad causality/variability {v.causality!r}/{v.variability!r}")
         if not 0 <= v.value_reference <= 0xFFFFFFFF:
             raise ValueError(f"variable {v.name!r}: value reference {v.value_reference} out of range")
         # aliases (same type and vr): the first variable wins (names are only used in messages)
-        tables[vtype].setdefault(v.value_reference, (v.causality, variability, initial, v.name or ""))
+        tables[vtype].setdefault(v.value_reference, (v.causality, v.variability, v.initial, v.name or ""))
 
     categories = [c.get("name", "") for c in md.root.iter("Category") if c.get("name")]
 
