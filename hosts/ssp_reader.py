@@ -12,11 +12,10 @@ from pathlib import Path
 from xml.etree import ElementTree as ET
 
 from hers_io import model_description
+from hers_io.ssp import SSC_NS, SSD_NS
 
 __all__ = ["SSD_NS", "SSC_NS", "OSP_NS", "open_ssp", "component_file", "read_system", "output_signals"]
 
-SSD_NS = "http://ssp-standard.org/SSP1/SystemStructureDescription"
-SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 OSP_NS = "http://opensimulationplatform.com/SSP/OSPAnnotations"
 
 
