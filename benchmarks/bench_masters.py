@@ -1,7 +1,7 @@
 """Per-step cost of every master on HersSystem: cosim, simulate_ssp, Ecos (ecospy and the ecos CLI), libcosim
 and the monolithic Python model, each in fresh processes.
 
-    python benchmarks/bench_masters.py [--seconds 5] [--reps 3] [--unpinned] [--masters M ...]
+    python benchmarks/bench_masters.py [--seconds 5] [--reps 3] [--unpinned] [--native] [--masters M ...]
 
 5 s of the random road with NPC at h = 1 ms; each measurement runs in a fresh process pinned to CPU 0 (and, with
 --unpinned, once more without pinning) and the median of --reps processes is printed, wall and CPU us/step
@@ -90,6 +90,7 @@ def main(argv=None):
     ap.add_argument("--reps", type=int, default=3, help="fresh processes per master (default 3)")
     ap.add_argument("--unpinned", action="store_true", help="also measure without pinning")
     ap.add_argument("--masters", nargs="*", default=list(BENCH_MASTERS))
+    ap.add_argument("--native", action="store_true", help="the native build of the FMUs (default: pythonfmu's)")
     ap.add_argument("--one", nargs=2, metavar=("MASTER", "SSP"), help=argparse.SUPPRESS)
     ap.add_argument("--pin", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -102,7 +103,8 @@ def main(argv=None):
         print(f"{wall:.3f} {cpu:.3f}")
         return 0
     with tempfile.TemporaryDirectory(prefix="hers_bench_") as d:
-        r = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--out", d], capture_output=True, text=True)
+        r = subprocess.run([sys.executable, str(ROOT / "build_fmu.py"), "--out", d] + (["--native"] if args.native else []),
+                           capture_output=True, text=True)
         if r.returncode:
             print(r.stderr, file=sys.stderr)
             return 1
